@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 #include <memory>
@@ -88,6 +89,87 @@ struct MarkerResidual {
   }
 };
 
+bool HasParameter(const Parameters& p, const std::string& name) {
+  return std::any_of(p.specs().begin(), p.specs().end(), [&](const ParameterSpec& s) { return s.name == name; });
+}
+
+// The robust cost Ceres minimises, 1/2 sum_i rho(|e_i|^2), of a simulation (+inf if it failed).
+double Cost(const MarkerPositions* x, const MarkerPositions& measured, const std::vector<char>& visible,
+            const ceres::LossFunction& loss) {
+  if (!x) return std::numeric_limits<double>::infinity();
+  double cost = 0;
+  for (size_t i = 0; i < measured.size(); ++i) {
+    if (!visible[i]) continue;
+    double rho[3];
+    loss.Evaluate(((*x)[i] - measured[i]).squaredNorm() * 1e6, rho);  // mm^2
+    cost += 0.5 * rho[0];
+  }
+  return cost;
+}
+
+// Compass (coordinate pattern) search on the log coordinates within [lower, upper]: try +-step
+// along each coordinate in turn, move on improvement, halve the step when none improves, stop
+// below min_step. Derivative-free, so it crosses the kinks a position-based or penalty-contact
+// rollout puts in the cost, where Levenberg-Marquardt's central differences see a wall; it
+// brings LM into the basin it then polishes. Returns the evaluations made.
+int CompassSearch(const std::function<double(const std::vector<double>&)>& cost,
+                  const std::vector<double>& lower, const std::vector<double>& upper,
+                  double step, double min_step, int max_evaluations, std::vector<double>* p,
+                  double* best) {
+  int evaluations = 0;
+  *best = cost(*p);
+  ++evaluations;
+  while (step >= min_step && evaluations < max_evaluations) {
+    bool improved = false;
+    for (size_t i = 0; i < p->size() && evaluations < max_evaluations; ++i) {
+      for (double sign : {+1.0, -1.0}) {
+        std::vector<double> trial = *p;
+        trial[i] = std::clamp(trial[i] + sign * step, lower[i], upper[i]);
+        if (trial[i] == (*p)[i]) continue;
+        const double c = cost(trial);
+        ++evaluations;
+        if (c < *best) {
+          *best = c;
+          *p = trial;
+          improved = true;
+          break;
+        }
+      }
+    }
+    if (!improved) step *= 0.5;
+  }
+  return evaluations;
+}
+
+// A coarse grid on the log coordinates: `levels` points per parameter, `spacing` apart and
+// centred on *p (clamped to the bounds), every combination evaluated in a fixed order; *p becomes
+// the best. The calibration cost has several basins (a different membrane / bending balance can
+// fit nearly as well); the grid picks the one the local searches then refine.
+int GridSearch(const std::function<double(const std::vector<double>&)>& cost,
+               const std::vector<double>& lower, const std::vector<double>& upper, int levels,
+               double spacing, std::vector<double>* p, double* best) {
+  const std::vector<double> centre = *p;
+  const size_t n = centre.size();
+  size_t combinations = 1;
+  for (size_t i = 0; i < n; ++i) combinations *= levels;
+  *best = std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k < combinations; ++k) {
+    std::vector<double> q(n);
+    size_t rest = k;
+    for (size_t i = 0; i < n; ++i) {
+      const int level = static_cast<int>(rest % levels);
+      rest /= levels;
+      q[i] = std::clamp(centre[i] + (level - 0.5 * (levels - 1)) * spacing, lower[i], upper[i]);
+    }
+    const double c = cost(q);
+    if (c < *best) {
+      *best = c;
+      *p = q;
+    }
+  }
+  return static_cast<int>(combinations);
+}
+
 }  // namespace
 
 MarkerPositions SimulateProtocol(const std::string& backend, const Scene& scene,
@@ -118,6 +200,7 @@ CalibrationReport Calibrate(const std::string& backend, const Scene& scene, cons
   ProtocolSimulator simulator(backend, scene, start, scaling, m, options.replay);
   simulator.set_auto_substeps(options.auto_substeps);
   const MarkerPositions measured = MeasuredPositions(m);
+  const std::vector<char> visible = VisibleMarkers(m, options.occlusion_mm);
   CalibrationReport report;
   report.backend = backend;
   const MarkerPositions* first = simulator.Positions(p.data());
@@ -125,7 +208,7 @@ CalibrationReport Calibrate(const std::string& backend, const Scene& scene, cons
     SimulateProtocol(backend, scene, start, m, options.replay);  // rethrows the backend's reason
     throw Error("calibrate: the start parameters cannot be simulated");
   }
-  report.before = CompareMarkers(m, *first);
+  report.before = CompareMarkers(m, *first, visible);
 
   ceres::Problem::Options problem_options;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // one shared loss
@@ -133,7 +216,10 @@ CalibrationReport Calibrate(const std::string& backend, const Scene& scene, cons
   ceres::HuberLoss huber(options.huber_mm);
   ceres::NumericDiffOptions nd;
   nd.relative_step_size = options.relative_step;
+  int residual_blocks = 0;
   for (size_t i = 0; i < measured.size(); ++i) {
+    if (!visible[i]) continue;
+    ++residual_blocks;
     // Ceres's API: the problem takes ownership of cost functions created with `new`, and the cost
     // function of its functor (TAKE_OWNERSHIP).
     auto* cost = new ceres::DynamicNumericDiffCostFunction<MarkerResidual, ceres::CENTRAL>(
@@ -142,11 +228,27 @@ CalibrationReport Calibrate(const std::string& backend, const Scene& scene, cons
     cost->SetNumResiduals(3);
     problem.AddResidualBlock(cost, &huber, p.data());
   }
+  std::vector<double> lower(n), upper(n);
   for (int i = 0; i < n; ++i) {
     // Keep the central-difference points inside the bounds: p +- relative_step * p.
-    problem.SetParameterLowerBound(p.data(), i, 1.0 / (1 - options.relative_step));
-    problem.SetParameterUpperBound(p.data(), i, scaling.Coordinate(i, scaling.hi[i]) / (1 + options.relative_step));
-    p[i] = std::clamp(p[i], 1.0 / (1 - options.relative_step), scaling.Coordinate(i, scaling.hi[i]) / (1 + options.relative_step));
+    lower[i] = 1.0 / (1 - options.relative_step);
+    upper[i] = scaling.Coordinate(i, scaling.hi[i]) / (1 + options.relative_step);
+    problem.SetParameterLowerBound(p.data(), i, lower[i]);
+    problem.SetParameterUpperBound(p.data(), i, upper[i]);
+    p[i] = std::clamp(p[i], lower[i], upper[i]);
+  }
+  const auto cost = [&](const std::vector<double>& q) {
+    return Cost(simulator.Positions(q.data()), measured, visible, huber);
+  };
+  double best = 0;
+  if (options.grid_levels > 1) {
+    report.grid_evaluations = GridSearch(cost, lower, upper, options.grid_levels,
+                                         std::log(options.grid_spacing), &p, &best);
+  }
+  if (options.search_evaluations > 0) {
+    report.search_evaluations = CompassSearch(cost, lower, upper, std::log(options.search_step),
+                                              std::log(options.search_min_step),
+                                              options.search_evaluations, &p, &best);
   }
   ceres::Solver::Options so;
   so.minimizer_type = ceres::TRUST_REGION;  // bounds need a trust-region minimiser
@@ -164,21 +266,24 @@ CalibrationReport Calibrate(const std::string& backend, const Scene& scene, cons
 
   *fitted = start;
   for (int i = 0; i < n; ++i) fitted->Set(scaling.names[i], scaling.Value(i, p[i]));
-  const MarkerPositions* last = simulator.Positions(p.data());
-  if (!last) throw Error("calibrate: the fitted parameters cannot be simulated");
-  report.after = CompareMarkers(m, *last);
-  if (options.auto_substeps && fitted->specs().end() != std::find_if(fitted->specs().begin(), fitted->specs().end(), [](const ParameterSpec& s) { return s.name == "substeps"; })) {
-    // The fitted stiffness may need more substeps than the start (the backend said how many).
-    for (int k = fitted->GetInt("substeps"); k <= static_cast<int>(fitted->Spec("substeps").upper); ++k) {
-      fitted->Set("substeps", k);
-      try {
-        MakeBackend(backend, scene, *fitted);
-        break;
-      } catch (const Error&) {
-      }
+  if (!simulator.Positions(p.data())) throw Error("calibrate: the fitted parameters cannot be simulated");
+  if (options.auto_substeps && HasParameter(*fitted, "substeps")) {
+    // The fewest substeps the fitted stiffness is stable with: ask the backend with one, and
+    // take the count its refusal names (a softer fit than the start needs fewer, a stiffer more).
+    fitted->Set("substeps", 1);
+    try {
+      MakeBackend(backend, scene, *fitted);
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      const size_t at = what.find("expected substeps >= ");
+      if (at == std::string::npos) throw;
+      fitted->Set("substeps", std::stoi(what.substr(at + 21)));
     }
   }
-  report.substeps = fitted->specs().end() != std::find_if(fitted->specs().begin(), fitted->specs().end(), [](const ParameterSpec& s) { return s.name == "substeps"; }) ? fitted->GetInt("substeps") : 0;
+  report.substeps = HasParameter(*fitted, "substeps") ? fitted->GetInt("substeps") : 0;
+  // "After" is the fitted set exactly as written (with its own substeps), simulated once more.
+  report.after = CompareMarkers(m, SimulateProtocol(backend, scene, *fitted, m, options.replay), visible);
+  ++report.simulations;
 
   // Standard deviations: Ceres's covariance (J^T J)^-1 of p at the solution, scaled by the
   // residual variance (the residuals are in mm, not normalised by the noise), then mapped to
@@ -190,7 +295,7 @@ CalibrationReport Calibrate(const std::string& backend, const Scene& scene, cons
   ceres::Covariance covariance(co);
   std::vector<std::pair<const double*, const double*>> blocks = {{p.data(), p.data()}};
   std::vector<double> cov(n * n, std::numeric_limits<double>::quiet_NaN());
-  const int dof = 3 * static_cast<int>(measured.size()) - n;
+  const int dof = 3 * residual_blocks - n;
   const double variance = dof > 0 ? 2 * summary.final_cost / dof : 0;
   const bool have_cov = summary.termination_type != ceres::FAILURE && covariance.Compute(blocks, &problem) &&
                         covariance.GetCovarianceBlock(p.data(), p.data(), cov.data());
@@ -201,7 +306,7 @@ CalibrationReport Calibrate(const std::string& backend, const Scene& scene, cons
     report.parameters.push_back({scaling.names[i], start.Spec(scaling.names[i]).unit,
                                  start.Get(scaling.names[i]), value, sd});
   }
-  report.simulations = simulator.simulations();
+  report.simulations += simulator.simulations();
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;
 }

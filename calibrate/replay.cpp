@@ -65,13 +65,31 @@ MarkerPositions MeasuredPositions(const PhantomMeasurements& m) {
   return out;
 }
 
-MarkerErrors CompareMarkers(const PhantomMeasurements& m, const MarkerPositions& sim) {
+std::vector<char> VisibleMarkers(const PhantomMeasurements& m, double occlusion_mm) {
+  std::vector<char> visible(m.rest.size(), 1);
+  for (const GraspTrial& g : m.grasps) {
+    for (size_t step = 0; step < g.markers.size(); ++step) {
+      for (const Eigen::Vector2d& at : m.layout) visible.push_back((at - g.point).norm() * 1e3 > occlusion_mm);
+    }
+  }
+  return visible;
+}
+
+MarkerErrors CompareMarkers(const PhantomMeasurements& m, const MarkerPositions& sim,
+                            const std::vector<char>& visible) {
   const MarkerPositions meas = MeasuredPositions(m);
-  if (sim.size() != meas.size()) throw Error("calibrate: simulated and measured marker counts differ");
+  if (sim.size() != meas.size() || visible.size() != meas.size()) {
+    throw Error("calibrate: simulated and measured marker counts differ");
+  }
   auto rmse = [&](size_t a, size_t b) {
     double s = 0;
-    for (size_t i = a; i < b; ++i) s += (sim[i] - meas[i]).squaredNorm();
-    return b > a ? std::sqrt(s / (b - a)) * 1e3 : 0.0;
+    size_t count = 0;
+    for (size_t i = a; i < b; ++i) {
+      if (!visible[i]) continue;
+      s += (sim[i] - meas[i]).squaredNorm();
+      ++count;
+    }
+    return count > 0 ? std::sqrt(s / count) * 1e3 : 0.0;
   };
   MarkerErrors e;
   e.overall_mm = rmse(0, sim.size());

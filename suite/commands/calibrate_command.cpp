@@ -26,7 +26,8 @@ std::string Fixed(double v, int digits) {
 void AddCalibrate(CLI::App& app) {
   struct Options {
     std::string backend, measurements, out, scene, params, replay_out;
-    int max_iterations = 25, hold_steps = 60;
+    int max_iterations = 25, hold_steps = 60, search_evaluations = 150, grid_levels = 3;
+    double occlusion_mm = 6.0;
     bool json = false, fixed_substeps = false;
   };
   auto opt = std::make_shared<Options>();
@@ -37,7 +38,10 @@ void AddCalibrate(CLI::App& app) {
   cmd->add_option("--parameters", opt->params, "Start parameters (default data/calibration/B.yaml)");
   cmd->add_option("--scene", opt->scene, "Scene YAML (default data/scenes/phantom-v1.yaml)");
   cmd->add_option("--max-iterations", opt->max_iterations, "Levenberg-Marquardt iterations")->capture_default_str();
+  cmd->add_option("--grid-levels", opt->grid_levels, "Values per parameter of the coarse grid before the local searches (< 2: none)")->capture_default_str()->check(CLI::Range(0, 9));
+  cmd->add_option("--search-evaluations", opt->search_evaluations, "Simulations of the compass search before Levenberg-Marquardt (0: none)")->capture_default_str()->check(CLI::Range(0, 100000));
   cmd->add_option("--hold-steps", opt->hold_steps, "Env steps held at each displacement")->capture_default_str();
+  cmd->add_option("--occlusion-mm", opt->occlusion_mm, "Markers this close to the grasp point are hidden under the jaws (left out), mm")->capture_default_str()->check(CLI::Range(0.0, 100.0));
   cmd->add_flag("--fixed-substeps", opt->fixed_substeps, "Never raise substeps for a stiffer fit (the fit stays within the start's stable range)");
   cmd->add_option("--replay-out", opt->replay_out, "Also write the fitted backend's markers in the measurement format");
   cmd->add_flag("--json", opt->json, "Print one JSON object on stdout");
@@ -48,6 +52,9 @@ void AddCalibrate(CLI::App& app) {
     CalibrationOptions options;
     options.max_iterations = opt->max_iterations;
     options.replay.hold_steps = opt->hold_steps;
+    options.occlusion_mm = opt->occlusion_mm;
+    options.search_evaluations = opt->search_evaluations;
+    options.grid_levels = opt->grid_levels;
     options.auto_substeps = !opt->fixed_substeps;
     Parameters fitted = start;
     std::cerr << "calibrate: fitting " << opt->backend << " to " << opt->measurements << " ("
@@ -55,9 +62,11 @@ void AddCalibrate(CLI::App& app) {
     const CalibrationReport r = Calibrate(opt->backend, scene, start, m, options, &fitted);
     std::ostringstream provenance;
     provenance << "retractbench calibrate --backend " << opt->backend << " --measurements "
-               << opt->measurements << " (hold " << opt->hold_steps << " steps): marker RMSE "
+               << opt->measurements << " (hold " << opt->hold_steps << " steps, occlusion "
+               << Fixed(opt->occlusion_mm, 1) << " mm): marker RMSE "
                << Fixed(r.before.overall_mm, 2) << " -> " << Fixed(r.after.overall_mm, 2) << " mm, "
-               << r.iterations << " iterations";
+               << r.grid_evaluations << " grid + " << r.search_evaluations << " compass simulations, "
+               << r.iterations << " LM iterations";
     WriteFileAtomic(opt->out, fitted.ToYaml(opt->backend, provenance.str()));
     if (!opt->replay_out.empty()) {
       const MarkerPositions x = SimulateProtocol(opt->backend, scene, fitted, m, options.replay);
@@ -85,6 +94,8 @@ void AddCalibrate(CLI::App& app) {
                         {"per_grasp_rmse_after_mm", r.after.per_grasp_mm},
                         {"iterations", r.iterations},
                         {"simulations", r.simulations},
+                        {"grid_evaluations", r.grid_evaluations},
+                        {"search_evaluations", r.search_evaluations},
                         {"seconds", r.seconds},
                         {"termination", r.termination},
                         {"substeps", r.substeps}};
@@ -120,7 +131,7 @@ void AddPhantom(CLI::App& app) {
   struct Options {
     std::string out = "data/phantom/phantom-v1.csv", scene;
     std::uint64_t seed = 1;
-    double noise_mm = 0.5, youngs_kpa = 70, poisson = 0.47, element_mm = 2.5;
+    double noise_mm = 0.5, youngs_kpa = 27.04, poisson = 0.4287, element_mm = 2.5;
     bool json = false;
   };
   auto opt = std::make_shared<Options>();

@@ -32,6 +32,7 @@ void FitsBack(const Case& c) {
   CalibrationOptions options;
   options.replay.hold_steps = 40;
   options.relative_step = 5e-2;
+  options.search_min_step = 1.01;
   const MarkerPositions x = SimulateProtocol(c.backend, scene, truth, m, options.replay);
   size_t at = 0;
   m.rest.assign(x.begin(), x.begin() + m.layout.size());
@@ -54,18 +55,19 @@ void FitsBack(const Case& c) {
                                             << r.termination << ", " << r.seconds << " s";
 }
 
-// DISABLED (known failure, docs/calibration.md "Open problems"): Levenberg-Marquardt stalls with
-// a collapsed trust region before reaching the truth. Bullet ends at 0.28 / 0.35 (truth 0.3 /
-// 0.3, start 0.9 / 0.05; RMSE 0.17 mm), Simbody at 60 / 2.2 N/m (truth 20 / 1, start 55 / 3).
-// Run with --gtest_also_run_disabled_tests.
+// DISABLED (known failure, docs/calibration.md "Open problems"): two stiffnesses from a start
+// 3x away on both. With the grid and compass search before Levenberg-Marquardt the fits end
+// close but outside 5 %: Bullet at stretch 0.322 / bend 0.260 (truth 0.3 / 0.3), Simbody at
+// bend 1.054 N/m (truth 1.0; stretch within 5 %), RMSE 0.11 mm of noise-free data. Each takes
+// about 10 s. Run with --gtest_also_run_disabled_tests.
 TEST(Identifiability, DISABLED_BulletStiffnessesAreFittedBack) {
   FitsBack({"bullet", {{"stretch_stiffness", 0.3}, {"bend_stiffness", 0.3}},
-            {{"stretch_stiffness", 0.9}, {"bend_stiffness", 0.05}}});
+            {{"stretch_stiffness", 0.9}, {"bend_stiffness", 0.1}}});
 }
 
 TEST(Identifiability, DISABLED_SimbodyStiffnessesAreFittedBack) {
   FitsBack({"simbody", {{"stretch_stiffness", 20}, {"bend_stiffness", 1.0}},
-            {{"stretch_stiffness", 55}, {"bend_stiffness", 3.0}}});
+            {{"stretch_stiffness", 60}, {"bend_stiffness", 3.0}}});
 }
 
 }  // namespace

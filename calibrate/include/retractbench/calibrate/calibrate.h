@@ -17,6 +17,19 @@ struct CalibrationOptions {
   std::vector<std::string> names;  // parameters to fit; empty: the specs flagged `calibrated`
   double relative_step = 1e-2;     // Ceres relative_step_size on p: 1-9% of the value
   double huber_mm = 1.5;           // Huber scale on each marker's error, mm (~3x tracking noise)
+  // Markers within this flat-sheet distance of the grasp point are hidden under the jaws and left
+  // out of residuals and RMSE during that grasp (replay.h, VisibleMarkers), mm.
+  double occlusion_mm = 6.0;
+  // Three stages (calibrate.cpp): a coarse grid of grid_levels values per parameter, a factor
+  // grid_spacing apart and centred on the start (grid_levels^n simulations; < 2: none); a
+  // compass search from its best point, first step a factor search_step on each value, halved
+  // down to a factor search_min_step, at most search_evaluations simulations (0: none); then
+  // Levenberg-Marquardt.
+  int grid_levels = 3;
+  double grid_spacing = 4.0;
+  double search_step = 2.0;
+  double search_min_step = 1.05;
+  int search_evaluations = 150;
   int max_iterations = 25;         // Levenberg-Marquardt iterations
   double function_tolerance = 1e-4;
   // A parameter whose spec's lower bound is 0 is fitted over [fit_floor * upper, upper].
@@ -39,6 +52,8 @@ struct CalibrationReport {
   MarkerErrors before, after;
   int iterations = 0;
   int simulations = 0;   // backend builds and protocol replays
+  int grid_evaluations = 0;    // of those, the grid's
+  int search_evaluations = 0;  // and the compass search's
   double seconds = 0;    // wall clock
   std::string termination;
   int substeps = 0;      // the fitted set's substeps (0 if the backend has none)

@@ -29,11 +29,18 @@ Eigen::Vector3d InterpolateLattice(const FlapLattice& lattice, const std::vector
 // The measured positions flattened in the same order as MarkerPositions.
 MarkerPositions MeasuredPositions(const PhantomMeasurements& m);
 
+// Which of those positions count, in the same order: during a grasp, markers within
+// `occlusion_mm` (flat-sheet distance) of the grasp point are left out. Under a grasper's jaws a
+// stereo tracker cannot see them, and in the models they measure how the grasp is discretised
+// (which nodes fall inside the capture radius on a given grid), not the tissue.
+std::vector<char> VisibleMarkers(const PhantomMeasurements& m, double occlusion_mm);
+
 struct MarkerErrors {
-  double overall_mm = 0;                // RMSE over every marker position, mm
+  double overall_mm = 0;                // RMSE over every visible marker position, mm
   double rest_mm = 0;                   // rest markers only
   std::vector<double> per_grasp_mm;     // each grasp's steps
 };
-MarkerErrors CompareMarkers(const PhantomMeasurements& m, const MarkerPositions& simulated);
+MarkerErrors CompareMarkers(const PhantomMeasurements& m, const MarkerPositions& simulated,
+                            const std::vector<char>& visible);
 
 }  // namespace rb

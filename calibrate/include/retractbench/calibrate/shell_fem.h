@@ -27,8 +27,10 @@
 namespace rb {
 
 struct ShellMaterial {
-  double youngs_modulus = 70e3;  // Pa (Ecoflex 00-30-like, small strain)
-  double poisson_ratio = 0.47;   // 1
+  // The silicone tissue of the same group's SOFA retraction scene (sofa_env, tissue "from
+  // PMC3966138 without thinner"; docs/calibration.md).
+  double youngs_modulus = 27040;  // Pa
+  double poisson_ratio = 0.4287;  // 1
   double density = 1070;         // kg/m^3
   double thickness = 3e-3;       // m
 };
