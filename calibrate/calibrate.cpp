@@ -25,6 +25,15 @@ struct Scaling {
   double Coordinate(int i, double v) const { return 1 + std::log(std::clamp(v, lo[i], hi[i]) / lo[i]); }
 };
 
+// The substeps a backend's refusal asks for ("... expected substeps >= N", the Simbody stability
+// check), or 0 if the error is about something else.
+int SubstepsNeeded(const Error& e) {
+  const std::string what = e.what();
+  const std::string key = "expected substeps >= ";
+  const size_t at = what.find(key);
+  return at == std::string::npos ? 0 : std::stoi(what.substr(at + key.size()));
+}
+
 // One simulation per distinct parameter vector: every marker's residual block asks for the same
 // points (x, and x +- h e_j for its Jacobian), so results are cached by the exact bits of p.
 class ProtocolSimulator {
@@ -48,10 +57,8 @@ class ProtocolSimulator {
         result = std::make_unique<MarkerPositions>(SimulateProtocol(backend_, scene_, params, m_, replay_));
       } catch (const Error& e) {
         // A backend that refuses too few substeps for a stiffness says how many it needs.
-        const std::string what = e.what();
-        const size_t at = what.find("expected substeps >= ");
-        if (!auto_substeps_ || at == std::string::npos) break;
-        const int needed = std::stoi(what.substr(at + 21));
+        const int needed = SubstepsNeeded(e);
+        if (!auto_substeps_ || needed == 0) break;
         params.Set("substeps", needed);
         max_substeps_ = std::max(max_substeps_, needed);
       }
@@ -274,10 +281,9 @@ CalibrationReport Calibrate(const std::string& backend, const Scene& scene, cons
     try {
       MakeBackend(backend, scene, *fitted);
     } catch (const Error& e) {
-      const std::string what = e.what();
-      const size_t at = what.find("expected substeps >= ");
-      if (at == std::string::npos) throw;
-      fitted->Set("substeps", std::stoi(what.substr(at + 21)));
+      const int needed = SubstepsNeeded(e);
+      if (needed == 0) throw;
+      fitted->Set("substeps", needed);
     }
   }
   report.substeps = HasParameter(*fitted, "substeps") ? fitted->GetInt("substeps") : 0;
