@@ -5,6 +5,7 @@ find_package(Simbody REQUIRED)
 add_library(rb_backends
   scene.cpp
   flap.cpp
+  sheet_elasticity.cpp
   geometry.cpp
   parameters.cpp
   registry.cpp

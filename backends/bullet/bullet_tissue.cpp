@@ -11,27 +11,34 @@
 #include <chrono>
 #include <functional>
 
+#include "retractbench/backends/sheet_elasticity.h"
 #include "retractbench/common/error.h"
 
 namespace rb {
 
 std::vector<ParameterSpec> BulletParameterSpecs() {
   return {
-      {"stretch_stiffness", "1", 0.01, 1.0, 0.9, true, false,
-       "kLST of structural and shear links (position-based, per iteration)"},
-      {"bend_stiffness", "1", 0.0, 1.0, 0.1, true, false, "kLST of the two-hop bending links"},
-      {"friction", "1", 0.0, 1.0, 0.5, true, false, "kDF, dynamic friction against kidney and tumour"},
+      // Hand-set defaults: a soft silicone of E = 70 kPa, nu = 0.47, t = 3 mm (Ecoflex 00-30-like,
+      // reference/physics.md 5): E t = 210 N/m, D = E t^3 / (12 (1 - nu^2)) = 2.0e-4 N*m.
+      {"stretch_stiffness", "N/m", 1, 5000, 210, true, false,
+       "XPBD spring constant of an interior structural link (membrane stiffness ~ E*t); border "
+       "links get half"},
+      {"shear_stiffness", "N/m", 0, 5000, 70, true, false, "XPBD spring constant of the diagonal links"},
+      {"plate_bending", "N*m", 0, 1e-2, 2.0e-4, true, false,
+       "flexural rigidity D of the plate-bending hinges (sheet_elasticity.h)"},
+      {"friction", "1", 0.0, 1.5, 0.5, true, false,
+       "friction against kidney and tumour: a contact removes a node's sliding up to friction "
+       "times its normal correction (position-based Coulomb)"},
       {"damping", "1", 0.0, 0.99, 0.05, false, false,
        "kDP, velocity damping per substep (dt-dependent; fixed, not calibrated)"},
       {"nodes_x", "1", 5, 101, 21, false, true, "lattice nodes along the flap's x extent"},
       {"nodes_y", "1", 5, 101, 21, false, true, "lattice nodes along the flap's y extent"},
       {"step_s", "s", 1e-3, 0.1, 1.0 / 60, false, false, "simulated time per environment step"},
       {"substeps", "1", 1, 20, 1, false, true, "Bullet steps per environment step"},
-      {"position_iterations", "1", 1, 50, 4, false, true, "piterations of the link solver"},
-      {"contact_hardness", "1", 0.01, 1.0, 0.1, false, false,
-       "kKHR, share of the penetration of a static collider removed per iteration (Bullet: 0.1)"},
+      {"xpbd_iterations", "1", 1, 200, 16, false, true,
+       "Gauss-Seidel sweeps per step (alternating direction) of membrane, bending and contacts"},
       {"margin_mm", "mm", 0.1, 5.0, 2.0, false, false,
-       "soft-body collision margin: half the 3 mm flap plus 0.5 mm (at 1.5 mm the resting flap creeps ~0.2 mm)"},
+       "soft-body collision margin: half the 3 mm flap plus 0.5 mm"},
       {"sdf_voxel_mm", "mm", 0.5, 10.0, 2.0, false, false, "sparse signed-distance voxel size"},
       {"settle_max_s", "s", 0.1, 30.0, 4.0, false, false, "longest simulated time for settling"},
   };
@@ -56,6 +63,10 @@ class OrderedSoftRigidWorld final : public btSoftRigidDynamicsWorld {
   };
   using btSoftRigidDynamicsWorld::btSoftRigidDynamicsWorld;
   void AddCollider(Collider c) { colliders_.push_back(std::move(c)); }
+  // Contacts are made for nodes within this distance (m) of a collider, beyond the body's margin.
+  void SetDetectionMargin(double m) { detection_margin_ = m; }
+  // Replaces Bullet's constraint solve of each soft body; runs after the contacts are found.
+  void SetSolver(std::function<void(btSoftBody*, btScalar)> f) { solve_ = std::move(f); }
 
  protected:
   void internalSingleStepSimulation(btScalar dt) override {
@@ -67,7 +78,7 @@ class OrderedSoftRigidWorld final : public btSoftRigidDynamicsWorld {
     btDiscreteDynamicsWorld::internalSingleStepSimulation(dt);  // predicts motion, clears contacts
     for (int b = 0; b < getSoftBodyArray().size(); ++b) {
       btSoftBody* body = getSoftBodyArray()[b];
-      const btScalar margin = body->getCollisionShape()->getMargin();
+      const btScalar margin = detection_margin_;
       for (const Collider& c : colliders_) {
         const btCollisionObjectWrapper wrap(nullptr, c.body->getCollisionShape(), c.body,
                                             c.body->getWorldTransform(), -1, -1);
@@ -82,12 +93,18 @@ class OrderedSoftRigidWorld final : public btSoftRigidDynamicsWorld {
         }
       }
     }
-    solveSoftBodiesConstraints(dt);
+    if (solve_) {
+      for (int b = 0; b < getSoftBodyArray().size(); ++b) solve_(getSoftBodyArray()[b], dt);
+    } else {
+      solveSoftBodiesConstraints(dt);
+    }
     solver->updateSoftBodies();
   }
 
  private:
   std::vector<Collider> colliders_;
+  double detection_margin_ = 0;
+  std::function<void(btSoftBody*, btScalar)> solve_;
 };
 
 btVector3 Bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
@@ -131,7 +148,11 @@ class BulletTissue final : public TissueBackend {
         params_(params),
         lattice_(MakeFlapLattice(scene, params.GetInt("nodes_x"), params.GetInt("nodes_y"))),
         substeps_(params.GetInt("substeps")),
-        dt_(params.Get("step_s") / substeps_) {
+        dt_(params.Get("step_s") / substeps_),
+        xpbd_iterations_(params.GetInt("xpbd_iterations")),
+        friction_(params.Get("friction")),
+        springs_(MakeSheetSprings(lattice_, params.Get("stretch_stiffness"), params.Get("shear_stiffness"))),
+        hinges_(MakeBendingHinges(lattice_)) {
     TissueState initial;
     initial.x = lattice_.draped;
     initial.v.assign(lattice_.size(), Eigen::Vector3d::Zero());
@@ -276,9 +297,16 @@ class BulletTissue final : public TissueBackend {
     tumour_shape_ = std::make_unique<btSphereShape>(scene_.tumour.radius);
     kidney_ = MakeStatic(kidney_shape_.get(), scene_.kidney.centre, friction);
     tumour_ = MakeStatic(tumour_shape_.get(), scene_.tumour.centre, friction);
-    // Conservative reach tests: a node farther than the margin from an ellipsoid lies outside the
-    // ellipsoid grown by that margin on every axis; likewise for the sphere.
-    const double reach = params_.Get("margin_mm") * 1e-3 * 1.01;
+    // Contacts are found at the predicted positions, once per step. Nodes up to twice the margin
+    // away get one too (its plane still at the margin; Solve() only acts below it): with the
+    // margin alone, a node predicted just outside found no contact, the elastic pull took it
+    // inside within the step, and it left again the next, flip-flopping at 30 mm/s.
+    const double margin = params_.Get("margin_mm") * 1e-3;
+    world_->SetDetectionMargin(2 * margin);
+    detection_extra_ = margin;
+    // Conservative reach tests: a node farther than the reach from an ellipsoid lies outside the
+    // ellipsoid grown by that distance on every axis; likewise for the sphere.
+    const double reach = 2 * margin * 1.01;
     const Eigen::Vector3d kc = scene_.kidney.centre;
     const Eigen::Vector3d ka = scene_.kidney.semi_axes.array() + reach;
     const Eigen::Vector3d tc = scene_.tumour.centre;
@@ -289,6 +317,86 @@ class BulletTissue final : public TissueBackend {
     world_->AddCollider({tumour_.get(), [tc, tr](const btVector3& p) {
                            return (Ei(p) - tc).squaredNorm() <= tr * tr;
                          }});
+    world_->SetSolver([this](btSoftBody* body, btScalar dt) { Solve(body, dt); });
+  }
+
+  // The step's constraint solve, on the predicted positions with the contacts Bullet found
+  // there: `xpbd_iterations` Gauss-Seidel sweeps, each of the flap's elasticity
+  // (sheet_elasticity.h: membrane springs and bending hinges, every other sweep in reverse order)
+  // and then of the contacts, and finally v = (x - x_old) (1 - kDP) / dt as Bullet's own solve
+  // ends. Bullet's links are not used (their kLST stiffness has no unit and depends on
+  // iterations; two-hop links hang like cloth: docs/backends.md), nor its contact pass
+  // (PSolve_RContacts): that resets a node's normal motion to the step's start and adds back a
+  // kKHR share of the depth it finds, so against the stiff XPBD pull a resting node crept
+  // outward ~0.02 mm per step until its predicted position left the margin, found no contact and
+  // fell 0.15 mm in one step (rest jitter of 50-90 mm/s). Bullet still integrates, finds the
+  // contacts (signed-distance field, margin, normal) and holds the state.
+  void Solve(btSoftBody* body, btScalar dt) {
+    const int n = lattice_.size();
+    pass_x_.resize(n);
+    pass_q_.resize(n);
+    pass_w_.resize(n);
+    for (int i = 0; i < n; ++i) {
+      pass_x_[i] = Ei(body->m_nodes[i].m_x);
+      pass_q_[i] = Ei(body->m_nodes[i].m_q);
+      pass_w_[i] = body->m_nodes[i].m_im;
+    }
+    contacts_.clear();
+    for (int k = 0; k < body->m_rcontacts.size(); ++k) {
+      const btSoftBody::RContact& c = body->m_rcontacts[k];
+      if (c.m_node->m_im <= 0) continue;  // pinned or grasped: kinematic
+      // Bullet's plane is the surface grown by the detection margin; move it to the margin.
+      Contact contact{static_cast<int>(c.m_node - &body->m_nodes[0]), Ei(c.m_cti.m_normal),
+                      c.m_cti.m_offset + detection_extra_};
+      // A node that began the step below its plane is lifted onto it, start and all, so that
+      // removing old penetration does not become outward speed (Macklin et al. 2014,
+      // pre-stabilisation): otherwise a node pushed out overshot and came back the next step.
+      const double start_depth = -(contact.normal.dot(pass_q_[contact.node]) + contact.offset);
+      if (start_depth > 0) {
+        pass_q_[contact.node] += start_depth * contact.normal;
+        pass_x_[contact.node] += start_depth * contact.normal;
+      }
+      contacts_.push_back(contact);
+    }
+    spring_lambda_.assign(springs_.size(), 0.0);
+    hinge_lambda_.assign(hinges_.size(), 0.0);
+    const double rigidity = params_.Get("plate_bending");
+    for (int sweep = 0; sweep < xpbd_iterations_; ++sweep) {
+      const bool reverse = sweep % 2 == 1;
+      ProjectSprings(springs_, dt, pass_w_, &spring_lambda_, &pass_x_, reverse);
+      // The hinges' normals, refreshed every fourth sweep: held for the whole step, a flap folded
+      // by a hard drag kept ringing at ~1e-6 J after release (the Gauss-Newton constraint is not
+      // conservative); refreshed every sweep it costs 15% more for no measurable gain.
+      if (sweep % 4 == 0) HingeNormals(hinges_, pass_x_, &pass_n_);
+      ProjectBending(hinges_, rigidity, dt, pass_w_, pass_n_, &hinge_lambda_, &pass_x_, reverse);
+      ProjectContacts();
+    }
+    const double vc = (1 - body->m_cfg.kDP) / dt;
+    for (int i = 0; i < n; ++i) {
+      btSoftBody::Node& node = body->m_nodes[i];
+      if (node.m_im <= 0) continue;
+      node.m_x = Bt(pass_x_[i]);
+      node.m_v = Bt((pass_x_[i] - pass_q_[i]) * vc);
+      node.m_f.setZero();
+    }
+  }
+
+  // Position-based contact (Macklin et al., "Unified particle physics for real-time
+  // applications", SIGGRAPH 2014, sec. 6): a node below its contact plane (the collider's
+  // surface grown by the margin) is put back on it, and its tangential motion this step is
+  // removed up to friction times that correction (all of it inside the friction cone).
+  void ProjectContacts() {
+    for (const Contact& c : contacts_) {
+      Eigen::Vector3d& x = pass_x_[c.node];
+      const double depth = -(c.normal.dot(x) + c.offset);
+      if (depth <= 0) continue;
+      x += depth * c.normal;
+      Eigen::Vector3d slide = x - pass_q_[c.node];
+      slide -= slide.dot(c.normal) * c.normal;
+      const double length = slide.norm();
+      const double limit = friction_ * depth;
+      x -= length <= limit ? slide : Eigen::Vector3d(slide * (limit / length));
+    }
   }
 
   void BuildBody(const TissueState& s) {
@@ -301,42 +409,18 @@ class BulletTissue final : public TissueBackend {
       m[i] = lattice_.mass[i];
     }
     body_ = std::make_unique<btSoftBody>(&wi, n, x.data(), m.data());
-    btSoftBody::Material* stretch = body_->m_materials[0];
-    stretch->m_kLST = params_.Get("stretch_stiffness");
-    btSoftBody::Material* bend = body_->appendMaterial();
-    bend->m_kLST = std::max(params_.Get("bend_stiffness"), 1e-6);
-    for (const FlapLink& l : lattice_.stretch) body_->appendLink(l.a, l.b, stretch, false);
-    for (const FlapLink& l : lattice_.shear) body_->appendLink(l.a, l.b, stretch, false);
-    const bool bending = params_.Get("bend_stiffness") > 0;
-    if (bending) {
-      for (const FlapLink& l : lattice_.bend) body_->appendLink(l.a, l.b, bend, false);
-    }
-    for (const auto& t : lattice_.triangles) body_->appendFace(t[0], t[1], t[2]);
+    // No faces: contacts are node-vs-distance-field (SDF_RS) and the elastic pass has its own
+    // normals, so Bullet's face normals, areas and face tree would be work for nothing.
     for (int i : lattice_.pinned) body_->m_nodes[i].m_im = 0;
 
     btSoftBody::Config& cfg = body_->m_cfg;
-    cfg.piterations = params_.GetInt("position_iterations");
-    cfg.kDP = params_.Get("damping");
-    cfg.kKHR = params_.Get("contact_hardness");
-    cfg.kDF = 1.0;  // contact friction = kDF * rigid friction; the rigid side carries the value
+    cfg.kDP = params_.Get("damping");  // read by Solve(); Bullet's own solve does not run
     cfg.collisions = btSoftBody::fCollision::SDF_RS;
     body_->getCollisionShape()->setMargin(params_.Get("margin_mm") * 1e-3);
 
-    // updateConstants() would reset rest lengths to the current (draped, stretched) lengths, and
-    // it runs whenever m_bUpdateRtCst is set (setMass does that). Run it once now, then impose
-    // the flat-sheet rest lengths and never let Bullet recompute them.
+    // With no links, updateConstants() only refreshes Bullet's per-body constants; run it once
+    // now so that it does not run later on a flag.
     body_->updateConstants();
-    int k = 0;
-    auto impose = [&](const std::vector<FlapLink>& links) {
-      for (const FlapLink& l : links) {
-        body_->m_links[k].m_rl = l.rest;
-        body_->m_links[k].m_c1 = l.rest * l.rest;
-        ++k;
-      }
-    };
-    impose(lattice_.stretch);
-    impose(lattice_.shear);
-    if (bending) impose(lattice_.bend);
     body_->m_bUpdateRtCst = false;
 
     for (int i = 0; i < n; ++i) {
@@ -401,6 +485,21 @@ class BulletTissue final : public TissueBackend {
   FlapLattice lattice_;
   int substeps_;
   double dt_;
+  int xpbd_iterations_;
+  double friction_;
+  double detection_extra_ = 0;  // m: detection margin minus the body's margin
+  std::vector<SheetSpring> springs_;
+  std::vector<BendingHinge> hinges_;
+  // Scratch of the elastic pass (no allocation per step).
+  std::vector<Eigen::Vector3d> pass_x_, pass_n_;
+  std::vector<double> pass_w_, spring_lambda_, hinge_lambda_;
+  struct Contact {
+    int node = 0;
+    Eigen::Vector3d normal;  // out of the collider
+    double offset = 0;       // m: the plane normal . x + offset = 0 is the surface grown by the margin
+  };
+  std::vector<Contact> contacts_;
+  std::vector<Eigen::Vector3d> pass_q_;  // positions at the step's start
 
   std::unique_ptr<btSoftBodyRigidBodyCollisionConfiguration> config_;
   std::unique_ptr<btCollisionDispatcher> dispatcher_;

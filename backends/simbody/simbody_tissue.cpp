@@ -7,23 +7,27 @@
 #include <cmath>
 #include <sstream>
 
+#include "retractbench/backends/sheet_elasticity.h"
 #include "retractbench/common/error.h"
 
 namespace rb {
 
 std::vector<ParameterSpec> SimbodyParameterSpecs() {
-  // Hand-set defaults. A square lattice with diagonals has an in-plane stiffness of about the
-  // structural spring constant, independent of spacing, so k ~ E*t (reference/physics.md §5:
-  // 1-60 N/m for fat, 100-1000 N/m for silicone). The default 60 N/m (E ~ 20 kPa at t = 3 mm) is
-  // the stiff end of fat and the soft end of gel-like silicone; it keeps 9 substeps of 1/240 s
-  // stable with margin. Stiffer sheets need more substeps (the constructor says how many).
+  // Hand-set defaults: a soft silicone of E = 70 kPa, nu = 0.47, t = 3 mm (Ecoflex 00-30-like,
+  // reference/physics.md 5). A square lattice with diagonals has an in-plane stiffness of about
+  // the structural spring constant, independent of spacing, so k ~ E*t = 210 N/m; bending
+  // D = E t^3 / (12 (1 - nu^2)) = 2.0e-4 N*m. Stiffer sheets need more substeps (the constructor
+  // says how many); data/calibration/simbody.yaml holds the values fitted to the phantom.
   return {
-      {"stretch_stiffness", "N/m", 1, 5000, 60, true, false,
+      {"stretch_stiffness", "N/m", 1, 5000, 210, true, false,
        "spring constant of an interior structural link (membrane stiffness ~ E*t); border links "
        "get half"},
-      {"shear_stiffness", "N/m", 0, 5000, 20, true, false, "spring constant of the diagonal links"},
-      {"bend_stiffness", "N/m", 0, 1000, 3, true, false,
-       "spring constant of the two-hop bending links (~1-10% of stretch); border links get half"},
+      {"shear_stiffness", "N/m", 0, 5000, 70, true, false, "spring constant of the diagonal links"},
+      {"bend_stiffness", "N/m", 0, 1000, 0, false, false,
+       "spring constant of the two-hop bending links (chord-length links: cloth-like, off by "
+       "default; plate_bending replaces them); border links get half"},
+      {"plate_bending", "N*m", 0, 1e-2, 2.0e-4, true, false,
+       "flexural rigidity D of the plate-bending hinges (sheet_elasticity.h)"},
       {"link_damping", "N*s/m", 0, 0.05, 0.001, false, false,
        "damper along structural and shear links, on their relative speed"},
       {"mass_damping", "1/s", 0, 100, 5, false, false,
@@ -43,7 +47,7 @@ std::vector<ParameterSpec> SimbodyParameterSpecs() {
       {"nodes_x", "1", 5, 101, 21, false, true, "lattice nodes along the flap's x extent"},
       {"nodes_y", "1", 5, 101, 21, false, true, "lattice nodes along the flap's y extent"},
       {"step_s", "s", 1e-3, 0.1, 1.0 / 240, false, false, "simulated time per environment step"},
-      {"substeps", "1", 1, 400, 9, false, true,
+      {"substeps", "1", 1, 400, 18, false, true,
        "integration steps per environment step (fixed-step integrators)"},
       {"integrator", "1", 0, 3, 0, false, true,
        "0: semi-explicit Euler, udot = F/m from the Dynamics stage (fastest); "
@@ -87,6 +91,8 @@ struct SheetModel {
   std::vector<Eigen::Vector3d> fixed_x;   // positions of pinned nodes, m
   std::vector<double> z_ref;              // reference height of gravity's potential, m
   std::vector<Spring> springs;
+  std::vector<BendingHinge> hinges;
+  double rigidity = 0;                    // N*m, plate bending
   double mass_damping = 0;                // 1/s
   Ellipsoid kidney;
   Eigen::Vector3d inv_a = Eigen::Vector3d::Ones();  // 1 / kidney semi-axes, 1/m
@@ -178,6 +184,9 @@ class SheetForce final : public SimTK::Force::Custom::Implementation {
                  SimTK::Vector& /*mobility_forces*/) const override {
     Gather(state);
     f_.assign(m_.n, Eigen::Vector3d::Zero());
+    if (m_.rigidity > 0) {
+      AddBendingForces(m_.hinges, m_.rigidity, x_, &f_);
+    }
     for (const SheetModel::Spring& s : m_.springs) {
       const Eigen::Vector3d d = x_[s.b] - x_[s.a];
       const double len2 = d.squaredNorm();
@@ -227,6 +236,7 @@ class SheetForce final : public SimTK::Force::Custom::Implementation {
       e += stretch < yield ? 0.5 * s.k * stretch * stretch
                            : s.k * yield * (stretch - 0.5 * yield);
     }
+    if (m_.rigidity > 0) e += BendingEnergy(m_.hinges, m_.rigidity, x_);
     Eigen::Vector3d unused = Eigen::Vector3d::Zero();
     for (int i = 0; i < m_.n; ++i) {
       if (m_.driven[i]) continue;
@@ -473,21 +483,18 @@ class SimbodyTissue final : public TissueBackend {
     const double max_mass = *std::max_element(lattice_.mass.begin(), lattice_.mass.end());
     model_.area.resize(n);
     for (int i = 0; i < n; ++i) model_.area[i] = lattice_.mass[i] / max_mass;
-    const int nx = lattice_.nx, ny = lattice_.ny;
-    auto on_border = [&](int a, int b) {
-      const int ax = a % nx, ay = a / nx, bx = b % nx, by = b / nx;
-      return (ax == bx && (ax == 0 || ax == nx - 1)) || (ay == by && (ay == 0 || ay == ny - 1));
-    };
     auto add = [&](const std::vector<FlapLink>& links, double k, double damping) {
       if (k <= 0 && damping <= 0) return;
       for (const FlapLink& l : links) {
-        const double w = on_border(l.a, l.b) ? 0.5 : 1.0;
+        const double w = LinkShare(lattice_, l);
         model_.springs.push_back({l.a, l.b, l.rest, w * k, w * damping});
       }
     };
     add(lattice_.stretch, params_.Get("stretch_stiffness"), c);
     add(lattice_.shear, params_.Get("shear_stiffness"), c);
     add(lattice_.bend, params_.Get("bend_stiffness"), 0.0);
+    model_.hinges = MakeBendingHinges(lattice_);
+    model_.rigidity = params_.Get("plate_bending");
     model_.mass_damping = params_.Get("mass_damping");
     model_.kidney = scene_.kidney;
     model_.inv_a = scene_.kidney.semi_axes.cwiseInverse();
@@ -540,6 +547,18 @@ class SimbodyTissue final : public TissueBackend {
       k_sum[s.b] += 2 * s.k;
       c_sum[s.a] += 2 * s.c;
       c_sum[s.b] += 2 * s.c;
+    }
+    // A hinge's Gauss-Newton Hessian D w g g^T (g = (1, -2, 1) along n) has Gershgorin rows
+    // 4k, 8k, 4k. The normal's share of the exact Hessian vanishes at rest, where this check
+    // runs, but not in a sharply bent sheet: after the conformance suite's hardest drag (to the
+    // far workspace corner), a released flap of the calibrated set at its bound (9 substeps)
+    // still moved with ~3e-7 J after 900 steps (far below the suite's 1e-3 J bound), where 12
+    // substeps came fully to rest (docs/backends.md).
+    for (const BendingHinge& hg : model_.hinges) {
+      const double k = model_.rigidity * hg.weight;
+      k_sum[hg.a] += 4 * k;
+      k_sum[hg.b] += 8 * k;
+      k_sum[hg.c] += 4 * k;
     }
     double w2 = 0, gamma = 0;
     for (int i = 0; i < model_.n; ++i) {

@@ -1,18 +1,20 @@
-# Parameters of the bullet tissue backend (see docs/backends.md). Hand-set defaults until
-# `retractbench calibrate --backend bullet` replaces them.
+# Hand-set parameters of the bullet tissue backend: the start (and "before") of
+# `retractbench calibrate --backend bullet`. Physical values of a soft silicone from its datasheet
+# (E 70 kPa, nu 0.47, t 3 mm; reference/physics.md 5), not fitted to anything:
+# E t = 210 N/m, shear a third of it, D = E t^3 / (12 (1 - nu^2)) = 2.0e-4 N m.
 backend: bullet
-provenance: "hand-set defaults (not calibrated)"
+provenance: "hand-set: soft-silicone datasheet values (E 70 kPa, nu 0.47, t 3 mm), not calibrated"
 parameters:
-  stretch_stiffness: 0.9
-  bend_stiffness: 0.1
+  stretch_stiffness: 210
+  shear_stiffness: 70
+  plate_bending: 2.0e-4
   friction: 0.5
   damping: 0.05
   nodes_x: 21
   nodes_y: 21
   step_s: 0.0041666667
   substeps: 1
-  position_iterations: 4
-  contact_hardness: 0.1
+  xpbd_iterations: 16
   margin_mm: 2.0
   sdf_voxel_mm: 2
   settle_max_s: 4

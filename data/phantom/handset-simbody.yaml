@@ -1,14 +1,15 @@
-# Parameters of the simbody tissue backend (see docs/backends.md for each one's meaning, unit and
-# bounds). Hand-set, physically plausible defaults until `retractbench calibrate --backend
-# simbody` replaces them: membrane stiffness E*t = 60 N/m (E ~ 20 kPa at 3 mm; the stiff end of
-# fat, the soft end of gel-like silicone), chosen so 9 substeps per 1/240 s step are stable (8 are
-# not). A stiffer sheet needs more substeps; the backend refuses too few, saying how many.
+# Hand-set parameters of the simbody tissue backend: the start (and "before") of
+# `retractbench calibrate --backend simbody`. Physical values of a soft silicone from its datasheet
+# (E 70 kPa, nu 0.47, t 3 mm; reference/physics.md 5), not fitted to anything:
+# E t = 210 N/m, shear a third of it, D = E t^3 / (12 (1 - nu^2)) = 2.0e-4 N m. A sheet this
+# stiff needs 18 substeps of 1/240 s (the backend refuses fewer, saying how many).
 backend: simbody
-provenance: "hand-set defaults (not calibrated)"
+provenance: "hand-set: soft-silicone datasheet values (E 70 kPa, nu 0.47, t 3 mm), not calibrated"
 parameters:
-  stretch_stiffness: 60       # N/m, interior structural link (border links get half)
-  shear_stiffness: 20         # N/m
-  bend_stiffness: 3           # N/m
+  stretch_stiffness: 210      # N/m, interior structural link (border links get half)
+  shear_stiffness: 70         # N/m
+  bend_stiffness: 0           # N/m, two-hop links (off: plate_bending replaces them)
+  plate_bending: 2.0e-4       # N*m
   link_damping: 0.001         # N*s/m
   mass_damping: 5             # 1/s
   contact_stiffness: 60       # N/m, per full cell of area
@@ -19,7 +20,7 @@ parameters:
   nodes_x: 21
   nodes_y: 21
   step_s: 0.0041666667        # s (1/240, as Bullet)
-  substeps: 9
+  substeps: 18               
   integrator: 0               # semi-explicit Euler, udot = F/m from the Dynamics stage
   accuracy: 0.01
   settle_tolerance: 1.0e-6

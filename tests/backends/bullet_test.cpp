@@ -101,7 +101,7 @@ TEST_F(BulletTest, SaveRestoreContinuesBitForBit) {
 TEST_F(BulletTest, ParametersOutOfBoundsAreRefusedByName) {
   Parameters p(BackendParameterSpecs("bullet"));
   try {
-    p.Set("stretch_stiffness", 3.0);
+    p.Set("stretch_stiffness", 6000.0);  // above 5000 N/m
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("stretch_stiffness"), std::string::npos);

@@ -55,19 +55,21 @@ void FitsBack(const Case& c) {
                                             << r.termination << ", " << r.seconds << " s";
 }
 
-// DISABLED (known failure, docs/calibration.md "Open problems"): two stiffnesses from a start
-// 3x away on both. With the grid and compass search before Levenberg-Marquardt the fits end
-// close but outside 5 %: Bullet at stretch 0.322 / bend 0.260 (truth 0.3 / 0.3), Simbody at
-// bend 1.054 N/m (truth 1.0; stretch within 5 %), RMSE 0.11 mm of noise-free data. Each takes
-// about 10 s. Run with --gtest_also_run_disabled_tests.
-TEST(Identifiability, DISABLED_BulletStiffnessesAreFittedBack) {
-  FitsBack({"bullet", {{"stretch_stiffness", 0.3}, {"bend_stiffness", 0.3}},
-            {{"stretch_stiffness", 0.9}, {"bend_stiffness", 0.1}}});
+// The membrane and bending stiffnesses from a start 3x away on both (the compass search crosses
+// the distance, Levenberg-Marquardt polishes).
+TEST(Identifiability, BulletStiffnessesAreFittedBack) {
+  FitsBack({"bullet", {{"stretch_stiffness", 80}, {"plate_bending", 5e-5}},
+            {{"stretch_stiffness", 240}, {"plate_bending", 1.6e-5}}});
 }
 
+// DISABLED (known failure, docs/calibration.md "Open problems"): Simbody's membrane stiffness and
+// bending rigidity trade off along a valley this small protocol does not close. From 3x away the
+// fit stops at (54 N/m, 4.2e-5 N m) for a truth of (80, 5e-5), RMSE 0.48 mm of noise-free data,
+// with the shipped friction 1.39 as base; (102, 6.0e-5) with friction 0.5; (65, 4.3e-5) with all
+// four grasp points. About 30 s. Run with --gtest_also_run_disabled_tests.
 TEST(Identifiability, DISABLED_SimbodyStiffnessesAreFittedBack) {
-  FitsBack({"simbody", {{"stretch_stiffness", 20}, {"bend_stiffness", 1.0}},
-            {{"stretch_stiffness", 60}, {"bend_stiffness", 3.0}}});
+  FitsBack({"simbody", {{"stretch_stiffness", 80}, {"plate_bending", 5e-5}},
+            {{"stretch_stiffness", 240}, {"plate_bending", 1.6e-5}}});
 }
 
 }  // namespace
