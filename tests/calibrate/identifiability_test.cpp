@@ -30,7 +30,11 @@ void FitsBack(const Case& c) {
   Parameters truth = base;
   for (const auto& [k, v] : c.truth) truth.Set(k, v);
   CalibrationOptions options;
-  options.replay.hold_steps = 40;
+  // Long enough for the flap to come to rest at each displacement, as the quasi-static FEM's
+  // markers are: Bullet's position-based sheet is fitted back with 40 steps; Simbody's (mass damping
+  // 5/s, a 0.2 s time constant) did not, and a fit of its still-moving flap stopped on a valley
+  // where membrane stiffness and bending trade off (54 N/m, 4.2e-5 N m for 80, 5e-5).
+  options.replay.hold_steps = c.backend == "simbody" ? 160 : 40;
   options.relative_step = 5e-2;
   options.search_min_step = 1.01;
   const MarkerPositions x = SimulateProtocol(c.backend, scene, truth, m, options.replay);
@@ -62,12 +66,7 @@ TEST(Identifiability, BulletStiffnessesAreFittedBack) {
             {{"stretch_stiffness", 240}, {"plate_bending", 1.6e-5}}});
 }
 
-// DISABLED (known failure, docs/calibration.md "Open problems"): Simbody's membrane stiffness and
-// bending rigidity trade off along a valley this small protocol does not close. From 3x away the
-// fit stops at (54 N/m, 4.2e-5 N m) for a truth of (80, 5e-5), RMSE 0.48 mm of noise-free data,
-// with the shipped friction 1.39 as base; (102, 6.0e-5) with friction 0.5; (65, 4.3e-5) with all
-// four grasp points. About 30 s. Run with --gtest_also_run_disabled_tests.
-TEST(Identifiability, DISABLED_SimbodyStiffnessesAreFittedBack) {
+TEST(Identifiability, SimbodyStiffnessesAreFittedBack) {
   FitsBack({"simbody", {{"stretch_stiffness", 80}, {"plate_bending", 5e-5}},
             {{"stretch_stiffness", 240}, {"plate_bending", 1.6e-5}}});
 }
