@@ -44,14 +44,16 @@ TEST_F(BulletTest, PinnedEdgeDoesNotMoveAndRestIsAtRest) {
   const FlapLattice& L = backend_->lattice();
   const auto& x = backend_->positions();
   for (int i : L.pinned) EXPECT_EQ(x[i], L.draped[i]);
-  // At rest: stepping with no input, the RMS node speed stays below 2 mm/s and no node drifts
-  // more than 0.1 mm from the rest shape (position-based contact jitters at about 1 mm/s).
+  // At rest the flap is still, not jittering: stepping with no input, its kinetic energy stays
+  // below 1e-15 J (one node at 0.2 mm/s would be 7e-13 J; measured ~1e-31 J) and no node drifts
+  // 1 um from the rest shape. With Bullet's own contact pass resting nodes crept outward and
+  // snapped back at 50-90 mm/s (docs/backends.md); this guards the position-based contacts.
   for (int k = 0; k < 200; ++k) {
     backend_->Step(Eigen::Vector3d::Zero());
-    ASSERT_LT(backend_->KineticEnergy(), RestKineticEnergyBound(L));
+    ASSERT_LT(backend_->KineticEnergy(), 1e-15) << "step " << k;
   }
   for (int i = 0; i < L.size(); ++i) {
-    EXPECT_LT((backend_->positions()[i] - backend_->rest_state().x[i]).norm(), 0.1e-3);
+    EXPECT_LT((backend_->positions()[i] - backend_->rest_state().x[i]).norm(), 1e-6);
   }
   for (int i : L.pinned) EXPECT_EQ(backend_->positions()[i], L.draped[i]);
 }

@@ -39,8 +39,9 @@ struct FlapLattice {
 // every backend settles from it under gravity.
 FlapLattice MakeFlapLattice(const Scene& scene, int nx, int ny);
 
-// The flap counts as at rest when the RMS speed of its free nodes is below 2 mm/s: position-based
-// contact leaves a jitter of 0.5-1.1 mm/s (drift < 0.1 mm) on a flap that no longer moves.
+// The flap counts as at rest when the RMS speed of its free nodes is below 2 mm/s: a tolerance
+// for a backend whose contact leaves some jitter (Bullet's own contact pass left 0.5-1.1 mm/s;
+// both shipped backends now rest far below it).
 constexpr double kRestSpeed = 2e-3;  // m/s
 double RestKineticEnergyBound(const FlapLattice& lattice);  // J: 0.5 * free mass * kRestSpeed^2
 
