@@ -54,10 +54,10 @@ void ProjectSprings(const std::vector<SheetSpring>& springs, double dt,
 
 struct BendingHinge {
   int a = 0, b = 0, c = 0;            // b in the middle
-  int xl = 0, xr = 0, yd = 0, yu = 0;  // b's normal: m / sqrt(|m|^2 + eps2),
-  double eps2 = 0;                     // m = (x_xr - x_xl) x (x_yu - x_yd); m^4
-  double rest = 0;                    // C of the draped (stress-free) shape, m
-  double weight = 0;                  // w_h, 1/m^2: the hinge's stiffness is D * weight (N/m)
+  int xl = 0, xr = 0, yd = 0, yu = 0;  // b's normal from m = (x_xr - x_xl) x (x_yu - x_yd)
+  double eps2 = 0;     // m^4: (fade |m| of the flat sheet)^2, see sheet_elasticity.cpp
+  double rest = 0;     // C of the draped (stress-free) shape, m
+  double weight = 0;   // w_h, 1/m^2: the hinge's stiffness is D * weight (N/m)
 };
 
 // Every hinge of the lattice whose three nodes are not all pinned, in a fixed order.
@@ -91,10 +91,10 @@ void HingeNormals(const std::vector<BendingHinge>& hinges, const std::vector<Eig
                   std::vector<Eigen::Vector3d>* normals);
 
 // One Gauss-Seidel XPBD sweep of the bending energy over the hinges (compliance
-// 1 / (D w_h dt^2)), with the normals held at `normals` (HingeNormals at the step's start): the
-// Gauss-Newton form of the constraint, whose gradient (n, -2n, n) touches three nodes instead
-// of seven. The normals turn by a step's rotation only, and the exact gradient made the sweep
-// 4x dearer (Bullet's grasped steps 520/s instead of ~2,000/s). Arguments as ProjectSprings.
+// 1 / (D w_h dt^2)), with the normals held at `normals` (from HingeNormals; the Bullet backend
+// refreshes them every fourth sweep): the Gauss-Newton form of the constraint, whose gradient
+// (n, -2n, n) touches three nodes instead of seven. With the exact gradient Bullet's grasped
+// step ran at 520/s instead of ~1,290/s. Arguments as ProjectSprings.
 void ProjectBending(const std::vector<BendingHinge>& hinges, double rigidity, double dt,
                     const std::vector<double>& inv_mass, const std::vector<Eigen::Vector3d>& normals,
                     std::vector<double>* lambda, std::vector<Eigen::Vector3d>* x,
