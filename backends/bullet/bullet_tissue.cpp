@@ -63,7 +63,8 @@ class OrderedSoftRigidWorld final : public btSoftRigidDynamicsWorld {
   };
   using btSoftRigidDynamicsWorld::btSoftRigidDynamicsWorld;
   void AddCollider(Collider c) { colliders_.push_back(std::move(c)); }
-  // Contacts are made for nodes within this distance (m) of a collider, beyond the body's margin.
+  // Contacts are made for nodes within this distance (m) of a collider's surface (the body's
+  // own margin only sets where the solve puts the contact plane).
   void SetDetectionMargin(double m) { detection_margin_ = m; }
   // Replaces Bullet's constraint solve of each soft body; runs after the contacts are found.
   void SetSolver(std::function<void(btSoftBody*, btScalar)> f) { solve_ = std::move(f); }
@@ -292,6 +293,7 @@ class BulletTissue final : public TissueBackend {
     wi.m_sparsesdf.setDefaultVoxelsz(params_.Get("sdf_voxel_mm") * 1e-3);
     wi.m_sparsesdf.Reset();
 
+    // The colliders' friction is Bullet's bookkeeping only: Solve() applies `friction` itself.
     const double friction = params_.Get("friction");
     kidney_shape_ = std::make_unique<EllipsoidShape>(Bt(scene_.kidney.semi_axes));
     tumour_shape_ = std::make_unique<btSphereShape>(scene_.tumour.radius);
