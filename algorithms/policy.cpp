@@ -13,16 +13,27 @@ Policy::Policy(Mlp actor, std::vector<int> branch_sizes, std::optional<Normalize
     throw Error("Policy: actor outputs do not match the action branches");
 }
 
-std::vector<int> Policy::Act(const std::vector<double>& observation, Rng& rng, bool greedy,
-                             const std::vector<std::uint8_t>& mask, double* log_prob) const {
+Eigen::MatrixXd Policy::Logits(const std::vector<double>& observation) const {
   if (static_cast<int>(observation.size()) != observation_size())
-    throw Error("Policy::Act: observation has " + std::to_string(observation.size()) +
+    throw Error("Policy: observation has " + std::to_string(observation.size()) +
                 " values, the policy expects " + std::to_string(observation_size()));
-  if (!mask.empty() && static_cast<int>(mask.size()) != dist_.total())
-    throw Error("Policy::Act: action mask size does not match the branches");
   Eigen::MatrixXd x = Eigen::Map<const Eigen::VectorXd>(observation.data(), observation_size());
   if (normalizer_) x = normalizer_->Apply(x);
-  const Eigen::MatrixXd logits = actor_.Forward(x);
+  return actor_.Forward(x);
+}
+
+std::vector<double> Policy::Probabilities(const std::vector<double>& observation) const {
+  const Eigen::MatrixXd logits = Logits(observation);
+  std::vector<double> probs(dist_.total());
+  dist_.Probs(logits.data(), nullptr, probs.data());
+  return probs;
+}
+
+std::vector<int> Policy::Act(const std::vector<double>& observation, Rng& rng, bool greedy,
+                             const std::vector<std::uint8_t>& mask, double* log_prob) const {
+  if (!mask.empty() && static_cast<int>(mask.size()) != dist_.total())
+    throw Error("Policy::Act: action mask size does not match the branches");
+  const Eigen::MatrixXd logits = Logits(observation);
   std::vector<int> actions(dist_.num_branches());
   const std::uint8_t* m = mask.empty() ? nullptr : mask.data();
   dist_.Sample(logits.data(), m, rng, greedy, actions.data());

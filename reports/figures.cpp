@@ -184,4 +184,51 @@ Figure HeatmapFigure(const std::string& backend,
   return f;
 }
 
+Figure PolicyFieldFigure(const std::string& name, const std::string& title,
+                         const std::string& field_csv, const FieldSlice& o) {
+  Figure f;
+  f.name = name;
+  f.title = title;
+  f.caption = "The policy's expected tip motion per step in the x-z plane (arrows drawn 4x), "
+              "with the gripper open (left) and closed (right); colour: cosine between the motion "
+              "and the direction to the reward's goal (q open, p_T closed). Kidney and tumour "
+              "outlined; q and p_T marked.";
+  f.width_scale = 1.6;
+  f.height_scale = 1.0;
+  const std::string file = name + ".csv";
+  f.data[file] = field_csv;
+  const std::string q = GnuplotQuote(file);
+  std::ostringstream b;
+  b << "set multiplot layout 1,2 title " << GnuplotQuote(title) << "\n"
+    << "set size ratio -1\n"
+    << "set xrange [" << FormatNumber(o.x_min - 2) << ":" << FormatNumber(o.x_max + 2) << "]\n"
+    << "set yrange [" << FormatNumber(o.z_min - 2) << ":" << FormatNumber(o.z_max + 2) << "]\n"
+    << "set xlabel \"x (mm)\"\n"
+    << "set ylabel \"z (mm)\"\n"
+    << "set datafile separator \",\"\n"
+    << "set cbrange [-1:1]\n"
+    << "set cblabel \"cos to goal\"\n"
+    << "set palette defined (-1 \"#d7191c\", 0 \"#bdbdbd\", 1 \"#1a9641\")\n"
+    << "set object 1 ellipse center " << FormatNumber(o.kidney_x) << "," << FormatNumber(o.kidney_z)
+    << " size " << FormatNumber(2 * o.kidney_semi_x) << "," << FormatNumber(2 * o.kidney_semi_z)
+    << " front fillstyle empty border lc rgb \"#7f3b08\" linewidth 2\n"
+    << "set object 2 circle center " << FormatNumber(o.tumour_x) << "," << FormatNumber(o.tumour_z)
+    << " size " << FormatNumber(o.tumour_radius)
+    << " front fillstyle empty border lc rgb \"#1a9641\" linewidth 2\n"
+    << "set label 1 \"q\" at " << FormatNumber(o.tumour_x) << "," << FormatNumber(o.tumour_z)
+    << " center front\n"
+    << "set label 2 \"p_T\" at " << FormatNumber(o.target_x) << "," << FormatNumber(o.target_z)
+    << " point pt 7 ps 1 offset 0.6,0.6 front\n";
+  const char* panels[2][2] = {{"0", "(a) gripper open: approach"}, {"1", "(b) gripper closed: retraction"}};
+  for (const auto& panel : panels) {
+    b << "set title " << GnuplotQuote(panel[1]) << "\n"
+      << "plot " << q << " skip 1 using ($4 == " << panel[0]
+      << " ? $1 : 1/0):3:(4*$5):(4*$7):9 with vectors head size 0.8,20 filled lc palette "
+         "notitle\n";
+  }
+  b << "unset multiplot\n";
+  f.body = b.str();
+  return f;
+}
+
 }  // namespace rb

@@ -11,6 +11,7 @@ add_library(rb_suite
   suite_config.cpp
   compare_backends.cpp
   frames.cpp
+  policy_field.cpp
 )
 target_include_directories(rb_suite PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Never link OpenGL::GL here: GL calls would go to GLVND and draw nothing (physics.md §4).
@@ -30,6 +31,7 @@ add_executable(retractbench
   commands/compare_command.cpp
   commands/report_command.cpp
   commands/calibrate_command.cpp
+  commands/policy_field_command.cpp
 )
 target_include_directories(retractbench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(retractbench PRIVATE rb_suite rb_demos rb_runner rb_reports rb_calibrate

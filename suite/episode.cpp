@@ -1,6 +1,7 @@
 #include "retractbench/suite/episode.h"
 
 #include <cmath>
+#include <cstdio>
 
 namespace rb {
 namespace {
@@ -37,6 +38,17 @@ EpisodeResult RunEpisode(RetractionTask& task, TaskPolicy& policy, const Eigen::
   r.tear = task.tear();
   r.exposure = task.exposure();
   return r;
+}
+
+void EpisodeTrace::Record(const RetractionTask& t) {
+  const Eigen::Vector3d p = t.tip() * 1e3;
+  char row[256];
+  std::snprintf(row, sizeof row, "%d,%.9g,%.9g,%.9g,%d,%.9g,%.9g,%.9g,%.9g\n", t.steps(), p.x(),
+                p.y(), p.z(), t.grasped() ? 1 : 0, t.Reward(),
+                (t.tip() - t.scene().tumour.centre).norm() * 1e3,
+                (t.tip() - t.scene().target).norm() * 1e3, t.max_strain());
+  csv_ += row;
+  ++rows_;
 }
 
 nlohmann::json ToJson(const EpisodeResult& r) {

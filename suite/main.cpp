@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   rb::AddCompareBackendsCommand(app);
   rb::AddReportCommand(app);
   rb::AddCalibrateCommand(app);
+  rb::AddPolicyFieldCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -55,20 +55,22 @@ TaskState RetractionTask::Reset(const Eigen::Vector3d& start) {
   return State();
 }
 
-TaskState RetractionTask::State() const {
-  const Eigen::Vector3d& q = scene_.tumour.centre;
-  const Eigen::Vector3d& pT = scene_.target;
+TaskState TaskStateAt(const Scene& scene, const Eigen::Vector3d& tip, bool grasped) {
+  const Eigen::Vector3d& q = scene.tumour.centre;
+  const Eigen::Vector3d& pT = scene.target;
   TaskState s;
   for (int i = 0; i < 3; ++i) {
-    s[i] = tip_[i] * kStateScale;
+    s[i] = tip[i] * kStateScale;
     s[3 + i] = q[i] * kStateScale;
     s[6 + i] = pT[i] * kStateScale;
   }
-  s[9] = (tip_ - q).norm() * kStateScale;
-  s[10] = (tip_ - pT).norm() * kStateScale;
-  s[11] = grasped_ ? 1.0 : 0.0;
+  s[9] = (tip - q).norm() * kStateScale;
+  s[10] = (tip - pT).norm() * kStateScale;
+  s[11] = grasped ? 1.0 : 0.0;
   return s;
 }
+
+TaskState RetractionTask::State() const { return TaskStateAt(scene_, tip_, grasped_); }
 
 double RetractionTask::Reward() const {
   if (grasped_) return -(tip_ - scene_.target).norm() * k_;

@@ -22,6 +22,7 @@ void AddJobCommand(CLI::App& app);
 void AddCompareBackendsCommand(CLI::App& app);
 void AddReportCommand(CLI::App& app);
 void AddCalibrateCommand(CLI::App& app);  // calibrate and phantom synthesize
+void AddPolicyFieldCommand(CLI::App& app);  // a trained policy's expected motion
 
 // --scene / --parameters values; empty means the shipped default.
 Scene SceneFromOption(const std::string& path);

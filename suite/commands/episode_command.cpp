@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "commands/commands.h"
+#include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
 #include "retractbench/render/images.h"
 #include "retractbench/suite/episode.h"
@@ -46,7 +47,7 @@ std::unique_ptr<TaskPolicy> MakePolicyFromOption(const std::string& policy, bool
 
 void AddEpisodeCommand(CLI::App& app) {
   struct Options {
-    std::string backend = "bullet", policy = "expert", start = "20,0,50", scene, params, render;
+    std::string backend = "bullet", policy = "expert", start = "20,0,50", scene, params, render, trace;
     bool json = false, greedy = false;
     std::uint64_t seed = 0;
   };
@@ -62,6 +63,8 @@ void AddEpisodeCommand(CLI::App& app) {
   cmd->add_option("--seed", opt->seed, "Seed of the random policy")->capture_default_str();
   cmd->add_option("--render", opt->render,
                   "Write the camera image at the end (ROI and tumour mask outlined) to FILE.png");
+  cmd->add_option("--trace", opt->trace,
+                  "Write one CSV row per step (tip in mm, gripper, reward, distances, strain) to FILE.csv");
   cmd->add_flag("--json", opt->json, "Print one JSON object on stdout");
   cmd->callback([opt] {
     const Scene scene = SceneFromOption(opt->scene);
@@ -71,7 +74,13 @@ void AddEpisodeCommand(CLI::App& app) {
     RetractionTask task(scene, MakeBackend(opt->backend, scene, params));
     Renderer renderer(scene);
     task.set_exposure_function(RasterExposure(renderer));
-    const EpisodeResult r = RunEpisode(task, *policy, start, opt->seed);
+    EpisodeTrace trace;
+    const EpisodeResult r = RunEpisode(task, *policy, start, opt->seed,
+                                       opt->trace.empty() ? nullptr : trace.Recorder());
+    if (!opt->trace.empty()) {
+      WriteFileAtomic(opt->trace, trace.Csv());
+      std::cerr << "wrote " << opt->trace << "\n";
+    }
     const nlohmann::json j = ToJson(r);
     if (!opt->render.empty()) {
       // The image of the final state: at success, the state in which TE was measured.

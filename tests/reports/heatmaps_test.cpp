@@ -5,6 +5,7 @@
 #include "retractbench/common/error.h"
 #include "retractbench/reports/figures.h"
 #include "retractbench/reports/tables.h"
+#include "test_dir.h"
 
 namespace rb {
 namespace {
@@ -60,6 +61,34 @@ TEST(Heatmaps, RefusesAWrongNumberOfStarts) {
   EvaluationRecord e = Eval(0.0);
   e.per_start.pop_back();
   EXPECT_THROW(ExposureGrid({&e}, o), Error);
+}
+
+TEST(PolicyFieldFigure, DrawsBothGripperStatesFromItsDataAndRenders) {
+  const std::string csv =
+      "x_mm,y_mm,z_mm,grasped,dx_mm,dy_mm,dz_mm,entropy,cos_to_goal\n"
+      "0,0,40,0,0.5,0,-0.5,0.1,0.9\n"
+      "0,0,40,1,-0.5,0,0.5,0.1,\n";
+  FieldSlice slice;
+  slice.kidney_semi_x = 55;
+  slice.kidney_semi_z = 25;
+  slice.tumour_x = 15;
+  slice.tumour_z = 26;
+  slice.tumour_radius = 7;
+  slice.target_x = -20;
+  slice.target_z = 65;
+  const Figure f = PolicyFieldFigure("policy_field", "A field", csv, slice);
+  ASSERT_EQ(f.data.count("policy_field.csv"), 1u);
+  EXPECT_EQ(f.data.at("policy_field.csv"), csv);
+  EXPECT_NE(f.body.find("($4 == 0 ? $1 : 1/0)"), std::string::npos) << f.body;
+  EXPECT_NE(f.body.find("($4 == 1 ? $1 : 1/0)"), std::string::npos) << f.body;
+  EXPECT_NE(f.body.find("ellipse center 0,0 size 110,50"), std::string::npos) << f.body;
+  EXPECT_NE(f.body.find("circle center 15,26 size 7"), std::string::npos) << f.body;
+  TestDir dir;
+  GnuplotOptions g;
+  EXPECT_EQ(RenderFigure(f, dir.path(), g), "");  // gnuplot accepts the script without warnings
+  for (const char* ext : {".svg", ".png", ".pdf", ".gp", ".csv"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir.path() / ("policy_field" + std::string(ext)))) << ext;
+  }
 }
 
 }  // namespace

@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
+#include <string>
+#include <vector>
+
 namespace rb {
 namespace {
 
@@ -95,6 +99,40 @@ TEST_F(EpisodeTest, JsonHasTheContractFields) {
   }
   EXPECT_EQ(j["backend"], "bullet");
   EXPECT_NEAR(j["start_mm"][0].get<double>(), 20.0, 1e-12);
+}
+
+TEST_F(EpisodeTest, TraceHasOneRowPerStepAndItsRewardsSumToTheReturn) {
+  ExpertPolicy expert;
+  EpisodeTrace trace;
+  const EpisodeResult r = RunEpisode(*task_, expert, {20e-3, 0, 50e-3}, 0, trace.Recorder());
+  ASSERT_TRUE(r.success);
+  ASSERT_EQ(trace.rows(), r.steps);
+  std::istringstream in(trace.Csv());
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "step,x_mm,y_mm,z_mm,grasped,reward,to_tumour_mm,to_target_mm,max_strain");
+  double sum = 0;
+  int rows = 0, last_step = 0, grasped = 0;
+  std::vector<double> last;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream cells(line);
+    for (std::string c; std::getline(cells, c, ',');) v.push_back(std::stod(c));
+    ASSERT_EQ(v.size(), 9u) << line;
+    EXPECT_EQ(int(v[0]), ++rows);
+    EXPECT_GE(int(v[4]), grasped) << "the expert never lets go before success";
+    grasped = int(v[4]);
+    sum += v[5];
+    last_step = int(v[0]);
+    last = v;
+  }
+  EXPECT_EQ(last_step, r.steps);
+  EXPECT_NEAR(sum, r.episode_return, 1e-6 * r.steps);  // rows print 9 significant digits
+  // The last step is the terminal one: grasped (the release comes after the reward) and within
+  // the success distance of p_T, at the largest strain of the episode.
+  EXPECT_EQ(last[4], 1);
+  EXPECT_LE(last[7], 2.0 + 1e-9);
+  EXPECT_NEAR(last[8], r.max_strain, 1e-8 * r.max_strain);
 }
 
 }  // namespace

@@ -29,11 +29,17 @@ class Policy {
                        const std::vector<std::uint8_t>& mask = {},
                        double* log_prob = nullptr) const;
 
+  // Each branch's action probabilities, concatenated in branch order (branch_sizes() values
+  // per branch; each branch sums to one). Exactly the distribution Act() samples from.
+  std::vector<double> Probabilities(const std::vector<double>& observation) const;
+
   int observation_size() const { return actor_.input_size(); }
   const std::vector<int>& branch_sizes() const { return dist_.branch_sizes(); }
   const Mlp& actor() const { return actor_; }
 
  private:
+  Eigen::MatrixXd Logits(const std::vector<double>& observation) const;
+
   Mlp actor_;
   MultiCategorical dist_;
   std::optional<Normalizer> normalizer_;

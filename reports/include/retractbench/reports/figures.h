@@ -26,6 +26,21 @@ Figure HeatmapFigure(const std::string& backend,
                      const std::map<std::string, std::vector<HeatmapCell>, AlgoOrder>& cells,
                      const SceneOutline& outline);
 
+// The x-z slice a policy field lies in, mm: the kidney's ellipse, the tumour's circle (as cut
+// by the slice), the tumour centre q and the target p_T.
+struct FieldSlice {
+  double x_min = -30, x_max = 50, z_min = 20, z_max = 70;  // the plotted extent
+  double kidney_x = 0, kidney_z = 0, kidney_semi_x = 0, kidney_semi_z = 0;
+  double tumour_x = 0, tumour_z = 0, tumour_radius = 0;
+  double target_x = 0, target_z = 0;
+};
+
+// A policy field (`retractbench policy-field`, CSV columns x_mm,y_mm,z_mm,grasped,dx_mm,dy_mm,
+// dz_mm,entropy,cos_to_goal): two panels, gripper open and closed, an arrow per grid point for
+// the expected x-z motion (drawn 4x), coloured by its cosine to the reward's goal.
+Figure PolicyFieldFigure(const std::string& name, const std::string& title,
+                         const std::string& field_csv, const FieldSlice& slice);
+
 // The CSV of one heatmap panel (grid order), shared by the figure and the tests.
 std::string HeatmapCsv(const std::vector<HeatmapCell>& cells);
 

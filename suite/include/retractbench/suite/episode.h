@@ -1,6 +1,7 @@
 #pragma once
 // Runs one episode of a policy from a start and summarises it (the `episode` command's JSON).
 #include <nlohmann/json.hpp>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -28,6 +29,23 @@ struct EpisodeResult {
 EpisodeResult RunEpisode(RetractionTask& task, TaskPolicy& policy, const Eigen::Vector3d& start,
                          std::uint64_t seed,
                          const std::function<void(const RetractionTask&)>& on_step = {});
+
+// Records an episode step by step (pass Recorder() as RunEpisode's on_step); Csv() has one row
+// per step: step,x_mm,y_mm,z_mm,grasped,reward,to_tumour_mm,to_target_mm,max_strain, the tip
+// and gripper after the step and the reward the step earned.
+class EpisodeTrace {
+ public:
+  void Record(const RetractionTask& task);
+  std::function<void(const RetractionTask&)> Recorder() {
+    return [this](const RetractionTask& t) { Record(t); };
+  }
+  int rows() const { return rows_; }
+  const std::string& Csv() const { return csv_; }
+
+ private:
+  std::string csv_ = "step,x_mm,y_mm,z_mm,grasped,reward,to_tumour_mm,to_target_mm,max_strain\n";
+  int rows_ = 0;
+};
 
 // Field names and units as DESIGN.md's `episode` JSON (lengths in mm).
 nlohmann::json ToJson(const EpisodeResult& r);

@@ -35,6 +35,10 @@ struct TaskStep {
   bool slipped = false;
 };
 
+// The state the policy sees with the tip at `tip` (m) and gripper `grasped`: what
+// RetractionTask::State() returns, for any point (e.g. to map a policy over the workspace).
+TaskState TaskStateAt(const Scene& scene, const Eigen::Vector3d& tip, bool grasped);
+
 // Measures tumour exposure of the current scene (fat mesh from the backend); returns TE in [0, 1].
 using ExposureFunction = std::function<double(const Scene&, const TissueBackend&)>;
 

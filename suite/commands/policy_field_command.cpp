@@ -1,0 +1,94 @@
+#include <filesystem>
+#include <cmath>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "commands/commands.h"
+#include "retractbench/common/atomic_file.h"
+#include "retractbench/common/error.h"
+#include "retractbench/reports/csv.h"
+#include "retractbench/reports/figures.h"
+#include "retractbench/suite/policy_field.h"
+
+namespace rb {
+
+// `policy-field --run DIR --out DIR`: where a trained retraction policy moves the tip, gripper
+// open and closed, on an x-z slice; CSV and a figure (docs/RESULTS.md uses it to show why PPO
+// stops short of p_T).
+void AddPolicyFieldCommand(CLI::App& app) {
+  struct Options {
+    std::string run, out, scene;
+    double y_mm = 0, spacing_mm = 2.5;
+    bool json = false, render = true;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "policy-field", "Map a trained policy's expected tip motion over an x-z slice (CSV + figure)");
+  cmd->add_option("--run", opt->run, "Run folder (its latest checkpoint) or a checkpoint file")
+      ->required();
+  cmd->add_option("--out", opt->out, "Output folder: policy_field.csv and the figure")->required();
+  cmd->add_option("--y", opt->y_mm, "The slice's y, mm")->capture_default_str();
+  cmd->add_option("--spacing", opt->spacing_mm, "Grid spacing, mm")
+      ->capture_default_str()
+      ->check(CLI::Range(0.5, 50.0));
+  cmd->add_option("--scene", opt->scene, "Scene YAML (default data/scenes/phantom-v1.yaml)");
+  cmd->add_flag("!--no-render", opt->render, "Write the gnuplot script and data, do not run gnuplot");
+  cmd->add_flag("--json", opt->json, "Print one JSON object on stdout");
+  cmd->callback([opt] {
+    const Scene scene = SceneFromOption(opt->scene);
+    const Policy policy = Policy::Load(opt->run);
+    PolicyFieldOptions o;
+    o.y = opt->y_mm * 1e-3;
+    o.spacing = opt->spacing_mm * 1e-3;
+    const std::vector<PolicyFieldPoint> field = ComputePolicyField(policy, scene, o);
+
+    const std::filesystem::path out = opt->out;
+    std::filesystem::create_directories(out);
+    const std::string csv = PolicyFieldCsv(field);
+    WriteFileAtomic(out / "policy_field.csv", csv);
+    FieldSlice slice;
+    slice.x_min = o.x_min * 1e3;
+    slice.x_max = o.x_max * 1e3;
+    slice.z_min = o.z_min * 1e3;
+    slice.z_max = o.z_max * 1e3;
+    slice.kidney_x = scene.kidney.centre.x() * 1e3;
+    slice.kidney_z = scene.kidney.centre.z() * 1e3;
+    // The ellipsoid's cut at this y: semi-axes shrink by sqrt(1 - (dy/b)^2).
+    const double dy = (o.y - scene.kidney.centre.y()) / scene.kidney.semi_axes.y();
+    const double shrink = std::sqrt(std::max(0.0, 1 - dy * dy));
+    slice.kidney_semi_x = scene.kidney.semi_axes.x() * shrink * 1e3;
+    slice.kidney_semi_z = scene.kidney.semi_axes.z() * shrink * 1e3;
+    const double ty = o.y - scene.tumour.centre.y();
+    slice.tumour_x = scene.tumour.centre.x() * 1e3;
+    slice.tumour_z = scene.tumour.centre.z() * 1e3;
+    slice.tumour_radius =
+        std::sqrt(std::max(0.0, scene.tumour.radius * scene.tumour.radius - ty * ty)) * 1e3;
+    slice.target_x = scene.target.x() * 1e3;
+    slice.target_z = scene.target.z() * 1e3;
+    GnuplotOptions g;
+    g.render = opt->render;
+    const std::string title = "Policy field of " + opt->run + " at y = " + FormatNumber(opt->y_mm) + " mm";
+    RenderFigure(PolicyFieldFigure("policy_field", title, csv, slice), out, g);
+
+    // Summary: how often the expected motion heads for the reward's goal (cosine > 0.5).
+    nlohmann::json j = {{"run", opt->run}, {"out", out.string()}, {"points", field.size() / 2}};
+    for (bool grasped : {false, true}) {
+      int toward = 0, still = 0, n = 0;
+      for (const PolicyFieldPoint& p : field) {
+        if (p.grasped != grasped) continue;
+        ++n;
+        if (!std::isfinite(p.cos_to_goal)) ++still;
+        else if (p.cos_to_goal > 0.5) ++toward;
+      }
+      j[grasped ? "grasped" : "open"] = {{"toward_goal_fraction", n ? double(toward) / n : 0.0},
+                                         {"still_fraction", n ? double(still) / n : 0.0}};
+    }
+    if (opt->json) {
+      std::cout << j.dump() << "\n";
+    } else {
+      std::cout << j.dump(2) << "\n";
+    }
+  });
+}
+
+}  // namespace rb
