@@ -108,6 +108,30 @@ std::string Montage() {
   return Png(w, h, rows);
 }
 
+// A coarse field on the y = 0 slice: with the gripper open every policy heads for q; closed,
+// GAIL heads for p_T everywhere and PPO only below z = 40 mm, above which it heads back down
+// (the pattern docs/RESULTS.md reports for the paper run).
+std::string FakePolicyField(bool gail) {
+  const double q[2] = {15, 26}, target[2] = {-20, 65};
+  std::ostringstream csv;
+  csv << "x_mm,y_mm,z_mm,grasped,dx_mm,dy_mm,dz_mm,entropy,cos_to_goal\n";
+  for (int grasped = 0; grasped < 2; ++grasped) {
+    for (int z = 20; z <= 70; z += 10) {
+      for (int x = -30; x <= 50; x += 10) {
+        const double* goal = grasped ? target : q;
+        double gx = goal[0] - x, gz = goal[1] - z;
+        const double n = std::hypot(gx, gz);
+        gx /= n;
+        gz /= n;
+        const double sign = grasped && !gail && z > 40 ? -1 : 1;
+        csv << x << ",0," << z << "," << grasped << "," << FormatNumber(0.4 * sign * gx) << ",0,"
+            << FormatNumber(0.4 * sign * gz) << ",1.5," << FormatNumber(sign) << "\n";
+      }
+    }
+  }
+  return csv.str();
+}
+
 void WriteRun(const fs::path& dir, const std::string& backend, size_t backend_index,
               const std::string& algo, int seed, const FakeRunsOptions& o) {
   SplitMix64 rng(o.seed * 1000003 + backend_index * 7919 + (algo == "ppo" ? 1 : 2) * 131 + seed);
@@ -201,6 +225,7 @@ void WriteRun(const fs::path& dir, const std::string& backend, size_t backend_in
     WriteFileAtomic(dir / ("evaluation-" + o.backends[eb] + ".json"), eval.dump(1) + "\n");
   }
   if (o.frames) WriteFileAtomic(dir / "frames" / "montage.png", Montage());
+  if (o.policy_fields) WriteFileAtomic(dir / "policy_field.csv", FakePolicyField(gail));
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "retractbench/reports/figures.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cctype>
 #include <sstream>
 
@@ -182,6 +183,23 @@ Figure HeatmapFigure(const std::string& backend,
   b << "unset multiplot\n";
   f.body = b.str();
   return f;
+}
+
+FieldSlice FieldSliceOf(const SceneOutline& o, double y_mm) {
+  FieldSlice s;
+  const double dy = (y_mm - o.kidney_centre_mm[1]) / o.kidney_semi_axes_mm[1];
+  const double shrink = std::sqrt(std::max(0.0, 1 - dy * dy));
+  s.kidney_x = o.kidney_centre_mm[0];
+  s.kidney_z = o.kidney_centre_mm[2];
+  s.kidney_semi_x = o.kidney_semi_axes_mm[0] * shrink;
+  s.kidney_semi_z = o.kidney_semi_axes_mm[2] * shrink;
+  const double ty = y_mm - o.tumour_centre_mm[1];
+  s.tumour_x = o.tumour_centre_mm[0];
+  s.tumour_z = o.tumour_centre_mm[2];
+  s.tumour_radius = std::sqrt(std::max(0.0, o.tumour_radius_mm * o.tumour_radius_mm - ty * ty));
+  s.target_x = o.target_mm[0];
+  s.target_z = o.target_mm[2];
+  return s;
 }
 
 Figure PolicyFieldFigure(const std::string& name, const std::string& title,

@@ -105,6 +105,24 @@ std::vector<Figure> HeatmapFigures(const Context& c) {
   return heatmaps;
 }
 
+// One policy-field figure per (training backend, algorithm): its lowest seed's field.
+std::vector<Figure> PolicyFieldFigures(const Context& c, const FieldSlice& slice) {
+  std::vector<Figure> figures;
+  for (const auto& [backend, by_algo] : c.groups) {
+    for (const auto& [algo, runs] : by_algo) {
+      for (const RunRecord* r : runs) {
+        if (!r->policy_field) continue;
+        Figure f = PolicyFieldFigure("policy_field-" + backend + "-" + algo,
+                                     "Policy field, " + r->name + " (y = 0 mm)", r->policy_field->csv,
+                                     slice);
+        figures.push_back(std::move(f));
+        break;
+      }
+    }
+  }
+  return figures;
+}
+
 // Episode frames (Fig. 3): copies the montage of the first run (by name) of each algorithm
 // that has one; returns their HTML.
 std::string CopyFrames(const Context& c, const fs::path& figures) {
@@ -145,10 +163,17 @@ ReportSummary WriteReport(const fs::path& runs_dir, const fs::path& out_dir,
   for (const Figure& f : heatmaps) summary.warnings.push_back(RenderFigure(f, figures, options.gnuplot));
   std::erase(summary.warnings, std::string());
   const std::string frames_html = CopyFrames(c, figures);
+  const std::vector<Figure> fields = PolicyFieldFigures(c, FieldSliceOf(c.outline, 0));
+  for (const Figure& f : fields) {
+    const std::string w = RenderFigure(f, figures, options.gnuplot);
+    if (!w.empty()) summary.warnings.push_back(w);
+  }
 
   const Table efficiency = SampleEfficiencyTable(c, curves), ate = AteTable(c),
-              transfer = TransferTable(c), speed = SpeedTable(c), runs_table = RunsTable(c);
+              transfer = TransferTable(c), speed = SpeedTable(c), runs_table = RunsTable(c),
+              field_table = PolicyFieldTable(c);
   for (const Table* t : {&ate, &efficiency, &transfer, &speed, &runs_table}) WriteTable(*t, tables);
+  if (!field_table.rows.empty()) WriteTable(field_table, tables);
 
   // index.html. No absolute paths in it: the same runs give the same page wherever they are.
   std::vector<HtmlSection> sections;
@@ -166,6 +191,11 @@ ReportSummary WriteReport(const fs::path& runs_dir, const fs::path& out_dir,
   sections.push_back({"Tumour exposure", hm + TableHtml(ate, "tables/")});
   sections.push_back({"Backend comparison",
                       TableHtml(transfer, "tables/") + TableHtml(speed, "tables/")});
+  if (!fields.empty()) {
+    std::string pf;
+    for (const Figure& f : fields) pf += FigureHtml(f, "figures/");
+    sections.push_back({"Policy fields", pf + TableHtml(field_table, "tables/")});
+  }
   sections.push_back({"Episode frames", frames_html.empty()
                                             ? Paragraph("No run has frames/montage.png.")
                                             : frames_html});

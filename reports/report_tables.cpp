@@ -195,4 +195,32 @@ Table RunsTable(const Context& c) {
   return t;
 }
 
+Table PolicyFieldTable(const Context& c) {
+  Table t;
+  t.name = "policy_fields";
+  t.caption = "Where the trained policies move the tip on the y = 0 slice (policy_field.csv of each run)";
+  t.notes = "Share of the slice's grid points at which the policy's expected motion heads for the "
+            "reward's goal (cosine > 0.5): the tumour centre q with the gripper open, the target p_T "
+            "with it closed. Mean over seeds, each seed's value in brackets.";
+  t.columns = {"Backend", "Algorithm", "Seeds", "Open: towards q", "Closed: towards p_T"};
+  for (const auto& [backend, by_algo] : c.groups) {
+    for (const auto& [algo, runs] : by_algo) {
+      std::vector<double> open, closed;
+      for (const RunRecord* r : runs) {
+        if (!r->policy_field) continue;
+        open.push_back(r->policy_field->open_toward_goal);
+        closed.push_back(r->policy_field->grasped_toward_goal);
+      }
+      if (open.empty()) continue;
+      auto cell = [](const std::vector<double>& v) {
+        std::string each;
+        for (double x : v) each += (each.empty() ? "" : ", ") + FormatFixed(x, 2);
+        return FormatFixed(Mean(v), 2) + " (" + each + ")";
+      };
+      t.rows.push_back({backend, algo, std::to_string(open.size()), cell(open), cell(closed)});
+    }
+  }
+  return t;
+}
+
 }  // namespace rb

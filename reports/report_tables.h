@@ -36,5 +36,6 @@ Table SampleEfficiencyTable(const Context& c, const Curves& curves);
 Table TransferTable(const Context& c);
 Table SpeedTable(const Context& c);
 Table RunsTable(const Context& c);
+Table PolicyFieldTable(const Context& c);  // empty rows when no run has policy_field.csv
 
 }  // namespace rb

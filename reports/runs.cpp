@@ -192,6 +192,44 @@ EvaluationRecord ReadEvaluation(const fs::path& path, const SceneOutline& outlin
 
 }  // namespace
 
+PolicyFieldRecord ReadPolicyField(const fs::path& path) {
+  PolicyFieldRecord f;
+  f.csv = ReadFile(path);
+  std::istringstream in(f.csv);
+  std::string line;
+  const std::string header = "x_mm,y_mm,z_mm,grasped,dx_mm,dy_mm,dz_mm,entropy,cos_to_goal";
+  if (!std::getline(in, line) || line != header) {
+    throw Error(path.string() + ":1: expected the header " + header);
+  }
+  int points[2] = {0, 0}, toward[2] = {0, 0};
+  for (int number = 2; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    const std::string where = path.string() + ":" + std::to_string(number);
+    const std::vector<std::string> cells = SplitCsvLine(line);
+    if (cells.size() != 9) {
+      throw Error(where + ": expected 9 cells, got " + std::to_string(cells.size()));
+    }
+    for (int i = 0; i < 8; ++i) ParseCell(cells[i], where + ": column " + std::to_string(i + 1));
+    const std::string& g = cells[3];
+    if (g != "0" && g != "1") throw Error(where + ": column 'grasped': expected 0 or 1, got \"" + g + "\"");
+    const int panel = g == "1";
+    ++points[panel];
+    if (!cells[8].empty()) {
+      const double c = ParseCell(cells[8], where + ": column 'cos_to_goal'");
+      if (c < -1 - 1e-9 || c > 1 + 1e-9) throw Error(where + ": column 'cos_to_goal': expected [-1, 1]");
+      if (c > 0.5) ++toward[panel];
+    }
+  }
+  if (points[0] == 0 || points[0] != points[1]) {
+    throw Error(path.string() + ": expected the same, non-zero number of rows with the gripper "
+                "open and closed, got " + std::to_string(points[0]) + " and " + std::to_string(points[1]));
+  }
+  f.points = points[0];
+  f.open_toward_goal = static_cast<double>(toward[0]) / points[0];
+  f.grasped_toward_goal = static_cast<double>(toward[1]) / points[1];
+  return f;
+}
+
 SceneOutline LoadSceneOutline(const fs::path& scene_file) {
   const YamlMap scene = YamlMap::LoadFile(scene_file);
   SceneOutline o;
@@ -208,6 +246,17 @@ SceneOutline LoadSceneOutline(const fs::path& scene_file) {
   o.grid_y_mm = Range(grid, "y_range_mm");
   o.nx = grid.Integer("nx", 1, 100);
   o.ny = grid.Integer("ny", 1, 100);
+  auto vector3 = [](const YamlMap& m, const std::string& key) {
+    const std::vector<double> v = m.Numbers(key);
+    if (v.size() != 3) throw Error(m.Where(key) + ": expected [x, y, z]");
+    return std::array<double, 3>{v[0], v[1], v[2]};
+  };
+  const YamlMap kidney = scene.Map("kidney"), tumour = scene.Map("tumour");
+  o.kidney_centre_mm = vector3(kidney, "centre_mm");
+  o.kidney_semi_axes_mm = vector3(kidney, "semi_axes_mm");
+  o.tumour_centre_mm = vector3(tumour, "centre_mm");
+  o.tumour_radius_mm = tumour.Number("radius_mm");
+  o.target_mm = vector3(scene, "target_mm");
   return o;
 }
 
@@ -280,6 +329,7 @@ RunRecord LoadRun(const fs::path& dir, const SceneOutline& outline) {
     }
   }
   if (fs::is_regular_file(dir / "frames" / "montage.png")) run.montage = dir / "frames" / "montage.png";
+  if (fs::is_regular_file(dir / "policy_field.csv")) run.policy_field = ReadPolicyField(dir / "policy_field.csv");
   return run;
 }
 

@@ -8,6 +8,7 @@
 #include "retractbench/common/error.h"
 #include "retractbench/reports/csv.h"
 #include "retractbench/reports/figures.h"
+#include "retractbench/reports/runs.h"
 #include "retractbench/suite/policy_field.h"
 
 namespace rb {
@@ -46,25 +47,12 @@ void AddPolicyFieldCommand(CLI::App& app) {
     std::filesystem::create_directories(out);
     const std::string csv = PolicyFieldCsv(field);
     WriteFileAtomic(out / "policy_field.csv", csv);
-    FieldSlice slice;
+    // The figure's outlines from the scene file, as the report draws them.
+    FieldSlice slice = FieldSliceOf(LoadSceneOutline(scene.source), opt->y_mm);
     slice.x_min = o.x_min * 1e3;
     slice.x_max = o.x_max * 1e3;
     slice.z_min = o.z_min * 1e3;
     slice.z_max = o.z_max * 1e3;
-    slice.kidney_x = scene.kidney.centre.x() * 1e3;
-    slice.kidney_z = scene.kidney.centre.z() * 1e3;
-    // The ellipsoid's cut at this y: semi-axes shrink by sqrt(1 - (dy/b)^2).
-    const double dy = (o.y - scene.kidney.centre.y()) / scene.kidney.semi_axes.y();
-    const double shrink = std::sqrt(std::max(0.0, 1 - dy * dy));
-    slice.kidney_semi_x = scene.kidney.semi_axes.x() * shrink * 1e3;
-    slice.kidney_semi_z = scene.kidney.semi_axes.z() * shrink * 1e3;
-    const double ty = o.y - scene.tumour.centre.y();
-    slice.tumour_x = scene.tumour.centre.x() * 1e3;
-    slice.tumour_z = scene.tumour.centre.z() * 1e3;
-    slice.tumour_radius =
-        std::sqrt(std::max(0.0, scene.tumour.radius * scene.tumour.radius - ty * ty)) * 1e3;
-    slice.target_x = scene.target.x() * 1e3;
-    slice.target_z = scene.target.z() * 1e3;
     GnuplotOptions g;
     g.render = opt->render;
     const std::string title = "Policy field of " + opt->run + " at y = " + FormatNumber(opt->y_mm) + " mm";

@@ -10,6 +10,7 @@
 #include "retractbench/suite/exposure.h"
 #include "retractbench/suite/frames.h"
 #include "retractbench/suite/manifest.h"
+#include "retractbench/suite/policy_field.h"
 #include "retractbench/suite/retraction_environment.h"
 
 namespace rb {
@@ -95,6 +96,11 @@ JobOutcome RunJob(const SuiteConfig& suite, const SuiteJob& job,
     task.set_exposure_function(RasterExposure(renderer));
     WriteEpisodeFrames(task, policy, {20e-3, 0, 50e-3}, 1'000'003ULL * (job.seed + 1) - 1, renderer,
                        dir / "frames");
+  }
+  // Where the policy moves the tip, gripper open and closed (docs/formats.md, `policy-field`):
+  // the report draws it and counts how much of the slice heads for the reward's goal.
+  if (!std::filesystem::exists(dir / "policy_field.csv")) {
+    WriteFileAtomic(dir / "policy_field.csv", PolicyFieldCsv(ComputePolicyField(Policy::Load(dir), scene)));
   }
   manifest["end_time"] = UtcNow();
   manifest["finished"] = true;

@@ -39,11 +39,17 @@ TEST(Report, WritesEveryFigureTableAndThePage) {
   EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
   const fs::path out = d.path() / "report";
   std::vector<std::string> expected = {"index.html"};
-  for (const char* t : {"ate", "sample_efficiency", "transfer", "speed", "runs"}) {
+  for (const char* t : {"ate", "sample_efficiency", "transfer", "speed", "runs", "policy_fields"}) {
     for (const char* ext : {".md", ".tex", ".csv"}) expected.push_back(std::string("tables/") + t + ext);
   }
   std::vector<std::string> figures = {"learning_curves", "exposure_heatmap-bullet",
                                       "exposure_heatmap-simbody"};
+  for (const char* b : {"bullet", "simbody"}) {
+    for (const char* a : {"ppo", "gail"}) {
+      figures.push_back(std::string("policy_field-") + b + "-" + a);
+      expected.push_back(std::string("figures/policy_field-") + b + "-" + a + ".csv");
+    }
+  }
   for (const std::string& f : figures) {
     expected.push_back("figures/" + f + ".gp");
     if (Options().gnuplot.render) {
@@ -78,6 +84,14 @@ TEST(Report, WritesEveryFigureTableAndThePage) {
     EXPECT_LE(std::stod(row[4]), std::stod(row[3]));
     EXPECT_GE(std::stod(row[5]), std::stod(row[3]));
   }
+  // The policy-field table: the fake PPO heads for p_T below z = 40 mm only (3 of 6 rows of the
+  // closed panel), GAIL everywhere; both head for q with the gripper open.
+  const Table fields = ParseCsv(ReadFile(out / "tables/policy_fields.csv"), "policy_fields.csv");
+  ASSERT_EQ(fields.rows.size(), 4u);
+  EXPECT_EQ(fields.rows[0][1], "ppo");
+  EXPECT_EQ(fields.rows[0][3].substr(0, 4), "1.00");
+  EXPECT_EQ(fields.rows[0][4].substr(0, 4), "0.50");
+  EXPECT_EQ(fields.rows[1][4].substr(0, 4), "1.00");
   // The transfer matrix has both evaluation backends for every training backend.
   const Table transfer = ParseCsv(ReadFile(out / "tables/transfer.csv"), "transfer.csv");
   EXPECT_EQ(transfer.columns.size(), 4u);

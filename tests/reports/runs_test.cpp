@@ -73,6 +73,41 @@ TEST(Runs, SceneOutlineFromThePhantom) {
   EXPECT_EQ(o.ny, 7);
 }
 
+TEST(Runs, PolicyFieldIsReadAndSummarised) {
+  TestDir d;
+  const fs::path run = OneRun(d.path());
+  const std::vector<RunRecord> runs = LoadRuns(d.path(), SceneOutline{});
+  ASSERT_TRUE(runs[0].policy_field.has_value());
+  EXPECT_EQ(runs[0].policy_field->points, 54);  // 9 x 6 per panel
+  EXPECT_DOUBLE_EQ(runs[0].policy_field->open_toward_goal, 1.0);
+  EXPECT_DOUBLE_EQ(runs[0].policy_field->grasped_toward_goal, 1.0);
+  EXPECT_EQ(runs[0].policy_field->csv, ReadFile(run / "policy_field.csv"));
+}
+
+TEST(Runs, MalformedPolicyFieldIsRefusedWithTheLine) {
+  TestDir d;
+  const fs::path run = OneRun(d.path());
+  const fs::path f = run / "policy_field.csv";
+  const std::string good = ReadFile(f);
+  auto error_with = [&](const std::string& from, const std::string& to) {
+    WriteFileAtomic(f, good);
+    Replace(f, from, to);
+    return ErrorOf(d.path());
+  };
+  EXPECT_NE(error_with("cos_to_goal", "cos").find("policy_field.csv:1: expected the header"),
+            std::string::npos);
+  EXPECT_NE(error_with("\n-30,0,20,0,", "\n-30,0,20,2,").find("policy_field.csv:2: column 'grasped'"),
+            std::string::npos);
+  EXPECT_NE(error_with("\n-30,0,20,0,", "\n-30,0,x,0,").find("policy_field.csv:2: column 3"),
+            std::string::npos);
+  EXPECT_NE(error_with(",1.5,1\n", ",1.5,1.5\n").find("column 'cos_to_goal': expected [-1, 1]"),
+            std::string::npos);
+  EXPECT_NE(error_with(",1.5,1\n", ",1.5\n").find("expected 9 cells"), std::string::npos);
+  // A file that lost its closed-gripper half.
+  WriteFileAtomic(f, good.substr(0, good.find("\n-30,0,20,1,") + 1));
+  EXPECT_NE(ErrorOf(d.path()).find("the same, non-zero number of rows"), std::string::npos);
+}
+
 TEST(Runs, MissingFilesAreNamed) {
   TestDir d;
   const fs::path run = OneRun(d.path());

@@ -23,7 +23,7 @@ if ls "$work"/killed/runs/*/done.json >/dev/null 2>&1 && [ "$(ls "$work"/killed/
 fi
 "$exe" run --preset "$suite" --out "$work/killed" --no-estimate --jobs 2 2>"$work/killed.log" || { cat "$work/killed.log"; exit 1; }
 for job in bullet-ppo-seed0 bullet-gail-seed0; do
-  for f in episodes.csv updates.csv config.yaml evaluation-bullet.json done.json; do
+  for f in episodes.csv updates.csv config.yaml evaluation-bullet.json policy_field.csv done.json; do
     cmp "$work/whole/runs/$job/$f" "$work/killed/runs/$job/$f"
   done
 done

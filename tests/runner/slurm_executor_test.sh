@@ -13,7 +13,7 @@ fi
 "$exe" run --preset "$src/tests/runner/tiny-suite.yaml" --out "$work/local" --executor local --no-estimate
 "$exe" run --preset "$src/tests/runner/tiny-suite.yaml" --out "$work/slurm" --executor slurm --no-estimate
 for job in bullet-ppo-seed0 bullet-gail-seed0; do
-  for f in episodes.csv updates.csv evaluation-bullet.json done.json; do
+  for f in episodes.csv updates.csv evaluation-bullet.json policy_field.csv done.json; do
     cmp "$work/local/runs/$job/$f" "$work/slurm/runs/$job/$f"
   done
 done

@@ -17,6 +17,7 @@ struct FakeRunsOptions {
   std::int64_t episode_length = 2500;
   double gail_extrinsic_strength = 0.2;  // as config.yaml of a GAIL run records it
   bool frames = true;                    // write frames/montage.png (a small gradient)
+  bool policy_fields = true;             // write policy_field.csv (PPO retracts only low down)
   std::uint64_t seed = 1;
 };
 

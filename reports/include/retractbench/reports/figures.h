@@ -35,6 +35,9 @@ struct FieldSlice {
   double target_x = 0, target_z = 0;
 };
 
+// The scene's shapes as cut by the plane y = y_mm (the ellipse and circle shrink off-centre).
+FieldSlice FieldSliceOf(const SceneOutline& scene, double y_mm);
+
 // A policy field (`retractbench policy-field`, CSV columns x_mm,y_mm,z_mm,grasped,dx_mm,dy_mm,
 // dz_mm,entropy,cos_to_goal): two panels, gripper open and closed, an arrow per grid point for
 // the expected x-z motion (drawn 4x), coloured by its cosine to the reward's goal.

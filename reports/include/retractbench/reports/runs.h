@@ -19,11 +19,16 @@ struct SceneOutline {
   std::string attachment = "x_min";  // the pinned edge: x_min | x_max | y_min | y_max
   std::array<double, 2> grid_x_mm{-25, 45}, grid_y_mm{-30, 30};
   int nx = 7, ny = 7;
+  // The shapes the policy-field figures outline, and p_T.
+  std::array<double, 3> kidney_centre_mm{0, 0, 0}, kidney_semi_axes_mm{55, 30, 25};
+  std::array<double, 3> tumour_centre_mm{15, 0, 26}, target_mm{-20, 0, 65};
+  double tumour_radius_mm = 7;
 
   // Start position of grid cell (ix, iy), the order of per_start: index iy * nx + ix.
   std::array<double, 2> GridPoint(int ix, int iy) const;
 };
-// Reads the `fat:` and `evaluation_grid:` keys of a scene file (other keys are ignored).
+// Reads the `fat:`, `evaluation_grid:`, `kidney:`, `tumour:` and `target_mm` keys of a scene
+// file (other keys are ignored).
 SceneOutline LoadSceneOutline(const std::filesystem::path& scene_file);
 
 struct EpisodeRecord {
@@ -48,6 +53,18 @@ struct EvaluationRecord {
   double success_rate = 0, tear_rate = 0;
 };
 
+// A run's policy_field.csv (`policy-field`, docs/formats.md), with its summary per panel: the
+// share of grid points whose expected motion heads for the reward's goal (cosine > 0.5; q with
+// the gripper open, p_T closed).
+struct PolicyFieldRecord {
+  std::string csv;  // the file as read
+  int points = 0;   // per panel
+  double open_toward_goal = 0, grasped_toward_goal = 0;
+};
+// Checks the header and every row (9 cells, finite numbers, grasped 0 or 1, cos_to_goal empty
+// or in [-1, 1]); throws rb::Error naming the file and line.
+PolicyFieldRecord ReadPolicyField(const std::filesystem::path& path);
+
 struct RunRecord {
   std::string name;  // the folder's name, e.g. "bullet-ppo-seed1"
   std::filesystem::path dir;
@@ -59,6 +76,7 @@ struct RunRecord {
   std::vector<EpisodeRecord> episodes;
   std::map<std::string, EvaluationRecord> evaluations;  // by evaluation backend
   std::optional<std::filesystem::path> montage;         // frames/montage.png if present
+  std::optional<PolicyFieldRecord> policy_field;        // policy_field.csv if present
 
   // Raw extrinsic return per step of an episode: extrinsic / strength / length, in (-1, 0] for
   // the paper's reward (docs/reports.md "Normalisation").
