@@ -1,6 +1,8 @@
 // Bullet-specific physics checks (the conformance suite checks what every backend must do).
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include "retractbench/backends/tissue.h"
 #include "retractbench/common/error.h"
 
@@ -10,19 +12,19 @@ namespace {
 class BulletTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    scene_ = new Scene(LoadScene(DefaultScenePath()));
-    backend_ = MakeBackend("bullet", *scene_).release();
+    scene_ = std::make_unique<Scene>(LoadScene(DefaultScenePath()));
+    backend_ = MakeBackend("bullet", *scene_);
   }
   static void TearDownTestSuite() {
-    delete backend_;
-    delete scene_;
+    backend_.reset();
+    scene_.reset();
   }
   void SetUp() override { backend_->Restore(backend_->rest_state()); }
-  static Scene* scene_;
-  static TissueBackend* backend_;
+  static std::unique_ptr<Scene> scene_;
+  static std::unique_ptr<TissueBackend> backend_;
 };
-Scene* BulletTest::scene_ = nullptr;
-TissueBackend* BulletTest::backend_ = nullptr;
+std::unique_ptr<Scene> BulletTest::scene_;
+std::unique_ptr<TissueBackend> BulletTest::backend_;
 
 TEST_F(BulletTest, RestLiesOnKidneyWithoutPenetratingMoreThanOneMillimetre) {
   const auto& x = backend_->positions();

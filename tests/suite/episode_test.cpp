@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -13,18 +14,18 @@ namespace {
 class EpisodeTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    scene_ = new Scene(LoadScene(DefaultScenePath()));
-    task_ = new RetractionTask(*scene_, MakeBackend("bullet", *scene_));
+    scene_ = std::make_unique<Scene>(LoadScene(DefaultScenePath()));
+    task_ = std::make_unique<RetractionTask>(*scene_, MakeBackend("bullet", *scene_));
   }
   static void TearDownTestSuite() {
-    delete task_;
-    delete scene_;
+    task_.reset();
+    scene_.reset();
   }
-  static Scene* scene_;
-  static RetractionTask* task_;
+  static std::unique_ptr<Scene> scene_;
+  static std::unique_ptr<RetractionTask> task_;
 };
-Scene* EpisodeTest::scene_ = nullptr;
-RetractionTask* EpisodeTest::task_ = nullptr;
+std::unique_ptr<Scene> EpisodeTest::scene_;
+std::unique_ptr<RetractionTask> EpisodeTest::task_;
 
 TEST_F(EpisodeTest, ExpertSucceedsFromAllFortyNineGridStarts) {
   ExpertPolicy expert;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
 #include "retractbench/common/error.h"
 #include "retractbench/suite/policies.h"
@@ -15,10 +16,10 @@ class TaskTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     const Scene scene = LoadScene(DefaultScenePath());
-    task_ = new RetractionTask(scene, MakeBackend("bullet", scene));
+    task_ = std::make_unique<RetractionTask>(scene, MakeBackend("bullet", scene));
   }
-  static void TearDownTestSuite() { delete task_; }
-  static RetractionTask* task_;
+  static void TearDownTestSuite() { task_.reset(); }
+  static std::unique_ptr<RetractionTask> task_;
   const Scene& scene() const { return task_->scene(); }
 
   // The height above (x, y) at which the tip is `d` from the fat's upper surface.
@@ -40,7 +41,7 @@ class TaskTest : public ::testing::Test {
     return hi;
   }
 };
-RetractionTask* TaskTest::task_ = nullptr;
+std::unique_ptr<RetractionTask> TaskTest::task_;
 
 constexpr double kDiagonalMm = 194.16487838947600;  // sqrt(140^2 + 100^2 + 90^2)
 
