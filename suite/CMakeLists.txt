@@ -37,5 +37,14 @@ target_include_directories(retractbench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(retractbench PRIVATE rb_suite rb_demos rb_runner rb_reports rb_calibrate
                                            CLI11::CLI11)
 target_compile_definitions(rb_suite PRIVATE RETRACTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The commit being built, for run manifests: regenerated at every build (cmake/build_info.cmake).
+set(RB_BUILD_INFO ${CMAKE_CURRENT_BINARY_DIR}/generated/retractbench_build_info.h)
+add_custom_target(rb_build_info
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${RB_BUILD_INFO}
+          -P ${PROJECT_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${RB_BUILD_INFO}
+  COMMENT "Recording the git commit of the build")
+add_dependencies(rb_suite rb_build_info)
+target_include_directories(rb_suite PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 add_subdirectory(runner)

@@ -5,25 +5,15 @@
 #include <array>
 #include <cstdio>
 #include <ctime>
-#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
 #include <thread>
 
-#ifndef RETRACTBENCH_SOURCE_DIR
-#define RETRACTBENCH_SOURCE_DIR "."
-#endif
+#include "retractbench_build_info.h"  // generated: RETRACTBENCH_GIT_COMMIT, RETRACTBENCH_GIT_DIRTY
 
 namespace rb {
 namespace {
-
-std::string FirstLine(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::string line;
-  std::getline(in, line);
-  return line;
-}
 
 std::string Trim(std::string s) {
   while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
@@ -32,26 +22,8 @@ std::string Trim(std::string s) {
 
 }  // namespace
 
-std::string SourceGitCommit() {
-  namespace fs = std::filesystem;
-  fs::path git = fs::path(RETRACTBENCH_SOURCE_DIR) / ".git";
-  if (fs::is_regular_file(git)) {  // a worktree: "gitdir: <path>"
-    const std::string line = FirstLine(git);
-    if (line.rfind("gitdir: ", 0) == 0) git = line.substr(8);
-  }
-  const std::string head = FirstLine(git / "HEAD");
-  if (head.rfind("ref: ", 0) != 0) return head.empty() ? "unknown" : head;
-  const std::string ref = head.substr(5);
-  for (const fs::path& dir : {git, git.parent_path().parent_path()}) {  // worktrees share refs
-    if (fs::exists(dir / ref)) return FirstLine(dir / ref);
-    std::ifstream packed(dir / "packed-refs");
-    std::string line;
-    while (std::getline(packed, line)) {
-      if (line.size() > 41 && line.compare(41, std::string::npos, ref) == 0) return line.substr(0, 40);
-    }
-  }
-  return "unknown";
-}
+std::string BuildGitCommit() { return RETRACTBENCH_GIT_COMMIT; }
+bool BuildGitDirty() { return RETRACTBENCH_GIT_DIRTY; }
 
 nlohmann::json LibraryVersions() {
   nlohmann::json j;
@@ -111,7 +83,8 @@ nlohmann::json MakeManifest(const ManifestInputs& in) {
           {"backend", in.backend},
           {"seed", in.seed},
           {"steps", in.steps},
-          {"git_commit", SourceGitCommit()},
+          {"git_commit", BuildGitCommit()},
+          {"git_dirty", BuildGitDirty()},
           {"libraries", LibraryVersions()},
           {"machine", MachineDescription()},
           {"start_time", UtcNow()}};

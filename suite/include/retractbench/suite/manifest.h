@@ -1,6 +1,7 @@
 #pragma once
-// The manifest every run folder records: what ran (config, seed), on which code (git commit),
-// with which libraries (Debian package versions, compiler), on which machine, and when.
+// The manifest every run folder records: what ran (config, seed), on which code (the git commit
+// the binary was built from, and whether the build had uncommitted changes), with which
+// libraries (Debian package versions, compiler), on which machine, and when.
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -13,8 +14,10 @@ struct ManifestInputs {
   long long steps = 0;
 };
 
-// git commit of the source tree (read from .git, no git process needed), or "unknown".
-std::string SourceGitCommit();
+// The git commit this binary was built from (recorded at build time by cmake/build_info.cmake),
+// or "unknown" when built outside a git checkout; and whether tracked files differed from it.
+std::string BuildGitCommit();
+bool BuildGitDirty();
 // {"compiler": ..., "packages": {"libbullet-dev": "3.24+dfsg-2", ...}}
 nlohmann::json LibraryVersions();
 // {"cpu": ..., "cores": ..., "memory_gib": ..., "hostname": ...}
