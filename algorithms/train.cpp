@@ -147,6 +147,17 @@ TrainResult Train(const TrainOptions& options, Environment& env, const Demonstra
   }
   CsvLog episodes_csv(episodes_path, episode_header, latest.empty());
   CsvLog updates_csv(updates_path, update_header, latest.empty());
+  // Wall-clock progress, kept across resumes (never cut): what the run's active training time
+  // was, without the gaps between a kill and its resume.
+  const fs::path timing_path = run_dir / "timing.csv";
+  CsvLog timing_csv(timing_path, "unix_time_s,step,event", !fs::exists(timing_path));
+  auto timing = [&](const char* event) {
+    const double now = std::chrono::duration<double>(
+                           std::chrono::system_clock::now().time_since_epoch()).count();
+    char row[96];
+    std::snprintf(row, sizeof row, "%.1f,%lld,%s", now, static_cast<long long>(st.env_steps), event);
+    timing_csv.Row(row);
+  };
 
   auto finish = [&](bool finished) {
     result.final_mean_return = MeanReturn(st.recent_returns);
@@ -158,6 +169,7 @@ TrainResult Train(const TrainOptions& options, Environment& env, const Demonstra
   };
   if (st.env_steps >= options.max_steps) return finish(true);
 
+  timing("start");
   const auto t0 = std::chrono::steady_clock::now();
   const std::int64_t start_steps = st.env_steps;
   const int horizon = options.time_horizon;
@@ -231,6 +243,7 @@ TrainResult Train(const TrainOptions& options, Environment& env, const Demonstra
         st.episodes_csv_size = episodes_csv.size();
         st.updates_csv_size = updates_csv.size();
         SaveCheckpoint(run_dir, trainer, st, options.keep_checkpoints);
+        timing("checkpoint");
       }
       obs = env.Reset(trainer.rng());
     } else {
@@ -251,6 +264,7 @@ TrainResult Train(const TrainOptions& options, Environment& env, const Demonstra
   st.episodes_csv_size = episodes_csv.size();
   st.updates_csv_size = updates_csv.size();
   SaveCheckpoint(run_dir, trainer, st, options.keep_checkpoints);
+  timing("end");
   return finish(true);
 }
 

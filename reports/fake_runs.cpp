@@ -184,8 +184,18 @@ void WriteRun(const fs::path& dir, const std::string& backend, size_t backend_in
       {"seed", seed}, {"steps", o.steps}, {"git_commit", "0000000fake"},
       {"libraries", {{"fake", "1"}}}, {"machine", {{"cores", 2}}},
       {"start_time", Iso(start)},
-      {"end_time", Iso(start + static_cast<std::int64_t>(o.steps / rate))}, {"finished", true}};
+      // An hour longer than training: the gap between the two sessions of timing.csv below.
+      {"end_time", Iso(start + static_cast<std::int64_t>(o.steps / rate) + 3600)}, {"finished", true}};
   WriteFileAtomic(dir / "manifest.json", manifest.dump(2) + "\n");
+  // Two training sessions with an hour's gap (a kill and a resume) at half the steps.
+  const std::int64_t half = o.steps / 2, train_s = static_cast<std::int64_t>(o.steps / rate);
+  std::ostringstream timing;
+  timing << "unix_time_s,step,event\n"
+         << start << ",0,start\n"
+         << start + train_s / 2 << "," << half << ",checkpoint\n"
+         << start + train_s / 2 + 3600 << "," << half << ",start\n"
+         << start + train_s + 3600 << "," << o.steps << ",end\n";
+  WriteFileAtomic(dir / "timing.csv", timing.str());
 
   const SceneOutline outline;  // the phantom's defaults
   for (size_t eb = 0; eb < o.backends.size(); ++eb) {

@@ -155,10 +155,10 @@ Table SpeedTable(const Context& c) {
   t.name = "speed";
   t.caption = "Training speed per backend and algorithm";
   t.columns = {"Backend", "Algorithm", "Runs", "Steps per run", "Mean wall time (h)",
-               "Mean steps/s"};
+               "Mean steps/s", "Mean training time (h)", "Mean training steps/s"};
   for (const auto& [backend, by_algo] : c.groups) {
     for (const auto& [algo, runs] : by_algo) {
-      std::vector<double> rate, hours;
+      std::vector<double> rate, hours, active_rate, active_hours;
       std::int64_t steps = 0;
       for (const RunRecord* r : runs) {
         steps = std::max(steps, r->steps);
@@ -166,14 +166,22 @@ Table SpeedTable(const Context& c) {
           rate.push_back(*s);
           hours.push_back(*r->WallSeconds() / 3600);
         }
+        if (r->active_seconds && *r->active_seconds > 0) {
+          active_hours.push_back(*r->active_seconds / 3600);
+          active_rate.push_back(r->active_steps / *r->active_seconds);
+        }
       }
       t.rows.push_back({backend, algo, std::to_string(runs.size()), std::to_string(steps),
-                        FormatFixed(Mean(hours), 2), FormatFixed(Mean(rate), 0)});
+                        FormatFixed(Mean(hours), 2), FormatFixed(Mean(rate), 0),
+                        FormatFixed(Mean(active_hours), 2), FormatFixed(Mean(active_rate), 0)});
     }
   }
   t.notes = "Steps/s = the manifest's steps / (end_time - start_time): wall time of the whole "
-            "job including updates and checkpoints, at one-second resolution. Empty: the run "
-            "has no end_time.";
+            "job including evaluation, and, for a job that was killed and resumed, the time it "
+            "was not running; one-second resolution; empty without end_time. Training time and "
+            "training steps/s come from timing.csv: each session's span from its start to its "
+            "last checkpoint, summed (updates and checkpoints included, evaluation and the gaps "
+            "between sessions not); empty without timing.csv.";
   return t;
 }
 

@@ -190,6 +190,46 @@ EvaluationRecord ReadEvaluation(const fs::path& path, const SceneOutline& outlin
   return e;
 }
 
+// Sums each training session's span in timing.csv (see RunRecord::active_seconds).
+void ReadTiming(const fs::path& path, RunRecord* run) {
+  std::istringstream in(ReadFile(path));
+  std::string line;
+  if (!std::getline(in, line) || line != "unix_time_s,step,event") {
+    throw Error(path.string() + ":1: expected the header unix_time_s,step,event");
+  }
+  double seconds = 0, t0 = 0, t_last = 0;
+  std::int64_t steps = 0, s0 = 0, s_last = 0;
+  bool open = false;
+  auto close = [&] {
+    if (open) seconds += t_last - t0, steps += s_last - s0;
+    open = false;
+  };
+  for (int number = 2; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    const std::string where = path.string() + ":" + std::to_string(number);
+    const std::vector<std::string> cells = SplitCsvLine(line);
+    if (cells.size() != 3) throw Error(where + ": expected 3 cells, got " + std::to_string(cells.size()));
+    const double t = ParseCell(cells[0], where + ": column 'unix_time_s'");
+    const auto step = static_cast<std::int64_t>(ParseCell(cells[1], where + ": column 'step'"));
+    if (cells[2] == "start") {
+      close();
+      open = true;
+      t0 = t_last = t;
+      s0 = s_last = step;
+    } else if (cells[2] == "checkpoint" || cells[2] == "end") {
+      if (!open) throw Error(where + ": '" + cells[2] + "' before any 'start'");
+      if (t < t_last || step < s_last) throw Error(where + ": time or step decreases within a session");
+      t_last = t;
+      s_last = step;
+    } else {
+      throw Error(where + ": column 'event': expected start, checkpoint or end, got \"" + cells[2] + "\"");
+    }
+  }
+  close();
+  run->active_seconds = seconds;
+  run->active_steps = steps;
+}
+
 }  // namespace
 
 PolicyFieldRecord ReadPolicyField(const fs::path& path) {
@@ -330,6 +370,7 @@ RunRecord LoadRun(const fs::path& dir, const SceneOutline& outline) {
   }
   if (fs::is_regular_file(dir / "frames" / "montage.png")) run.montage = dir / "frames" / "montage.png";
   if (fs::is_regular_file(dir / "policy_field.csv")) run.policy_field = ReadPolicyField(dir / "policy_field.csv");
+  if (fs::is_regular_file(dir / "timing.csv")) ReadTiming(dir / "timing.csv", &run);
   return run;
 }
 

@@ -90,6 +90,36 @@ TEST_P(ResumeTest, KilledAndResumedEqualsUninterrupted) {
   // A finished run returns at once with the same result.
   const TrainResult again = Train(o, env, &Demos(), cut);
   EXPECT_EQ(again.final_mean_return, ref.final_mean_return);
+  // timing.csv keeps both sessions: a start at step 0, one at the resumed checkpoint's step,
+  // checkpoints in between, one end at max_steps; time never runs backwards.
+  std::istringstream timing(ReadFile(cut / "timing.csv"));
+  std::string line;
+  std::getline(timing, line);
+  EXPECT_EQ(line, "unix_time_s,step,event");
+  std::vector<std::pair<long long, std::string>> events;
+  double last_time = 0;
+  while (std::getline(timing, line)) {
+    const size_t c1 = line.find(','), c2 = line.find(',', c1 + 1);
+    ASSERT_NE(c2, std::string::npos) << line;
+    const double t = std::stod(line.substr(0, c1));
+    EXPECT_GE(t, last_time);
+    last_time = t;
+    events.emplace_back(std::stoll(line.substr(c1 + 1, c2 - c1 - 1)), line.substr(c2 + 1));
+  }
+  ASSERT_GE(events.size(), 4u);
+  EXPECT_EQ(events.front(), std::make_pair(0LL, std::string("start")));
+  EXPECT_EQ(events.back(), std::make_pair(static_cast<long long>(o.max_steps), std::string("end")));
+  int starts = 0;
+  for (size_t i = 0; i < events.size(); ++i) {
+    if (events[i].second != "start") continue;
+    ++starts;
+    // A resumed session starts where the last checkpoint before it was taken.
+    if (i > 0) {
+      EXPECT_EQ(events[i - 1].second, "checkpoint");
+      EXPECT_EQ(events[i].first, events[i - 1].first);
+    }
+  }
+  EXPECT_EQ(starts, 2);
 }
 
 INSTANTIATE_TEST_SUITE_P(PpoAndGail, ResumeTest, ::testing::Bool(),

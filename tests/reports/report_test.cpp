@@ -92,6 +92,13 @@ TEST(Report, WritesEveryFigureTableAndThePage) {
   EXPECT_EQ(fields.rows[0][3].substr(0, 4), "1.00");
   EXPECT_EQ(fields.rows[0][4].substr(0, 4), "0.50");
   EXPECT_EQ(fields.rows[1][4].substr(0, 4), "1.00");
+  // The speed table: wall time includes the fake runs' hour between sessions; training time not.
+  const Table speed = ParseCsv(ReadFile(out / "tables/speed.csv"), "speed.csv");
+  ASSERT_EQ(speed.columns.size(), 8u);
+  for (const auto& row : speed.rows) {
+    EXPECT_NEAR(std::stod(row[4]) - std::stod(row[6]), 1.0, 0.011) << row[0] << " " << row[1];
+    EXPECT_GT(std::stod(row[7]), std::stod(row[5]));
+  }
   // The transfer matrix has both evaluation backends for every training backend.
   const Table transfer = ParseCsv(ReadFile(out / "tables/transfer.csv"), "transfer.csv");
   EXPECT_EQ(transfer.columns.size(), 4u);

@@ -84,6 +84,24 @@ TEST(Runs, PolicyFieldIsReadAndSummarised) {
   EXPECT_EQ(runs[0].policy_field->csv, ReadFile(run / "policy_field.csv"));
 }
 
+TEST(Runs, TimingSumsTheTrainingSessionsWithoutTheGap) {
+  TestDir d;
+  const fs::path run = OneRun(d.path());
+  WriteFileAtomic(run / "timing.csv",
+                  "unix_time_s,step,event\n100.0,0,start\n110.0,500,checkpoint\n130.5,1000,checkpoint\n"
+                  "900.0,1000,start\n940.0,3000,end\n");
+  const std::vector<RunRecord> runs = LoadRuns(d.path(), SceneOutline{});
+  ASSERT_TRUE(runs[0].active_seconds.has_value());
+  EXPECT_DOUBLE_EQ(*runs[0].active_seconds, 30.5 + 40.0);
+  EXPECT_EQ(runs[0].active_steps, 3000);
+  WriteFileAtomic(run / "timing.csv", "unix_time_s,step,event\n100.0,0,begin\n");
+  EXPECT_NE(ErrorOf(d.path()).find("timing.csv:2: column 'event'"), std::string::npos);
+  WriteFileAtomic(run / "timing.csv", "unix_time_s,step,event\n100.0,10,checkpoint\n");
+  EXPECT_NE(ErrorOf(d.path()).find("before any 'start'"), std::string::npos);
+  WriteFileAtomic(run / "timing.csv", "unix_time_s,step,event\n100.0,10,start\n90.0,20,end\n");
+  EXPECT_NE(ErrorOf(d.path()).find("decreases"), std::string::npos);
+}
+
 TEST(Runs, MalformedPolicyFieldIsRefusedWithTheLine) {
   TestDir d;
   const fs::path run = OneRun(d.path());

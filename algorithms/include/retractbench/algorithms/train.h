@@ -11,6 +11,10 @@
 //                          clip_fraction,learning_rate,epsilon,beta,d_loss,d_gradient_penalty,
 //                          d_accuracy_policy,d_accuracy_expert,d_mean_policy,d_mean_expert,bc_loss
 //   checkpoints/step-<env steps, 12 digits>.ckpt
+//   timing.csv             unix_time_s,step,event: "start" when a session starts training (at
+//                          the resumed step), "checkpoint" after each checkpoint, "end" at
+//                          max_steps. Appended across resumes, never cut: the one file that
+//                          differs between identical runs (it is wall-clock time).
 // CSV rows are appended and flushed as they happen; a checkpoint records each CSV's length,
 // and resuming cuts rows written after it, so a killed and resumed run has the same files as
 // an uninterrupted one.

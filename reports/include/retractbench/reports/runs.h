@@ -77,6 +77,10 @@ struct RunRecord {
   std::map<std::string, EvaluationRecord> evaluations;  // by evaluation backend
   std::optional<std::filesystem::path> montage;         // frames/montage.png if present
   std::optional<PolicyFieldRecord> policy_field;        // policy_field.csv if present
+  // From timing.csv if present: wall seconds and steps of training between each session's start
+  // and its last checkpoint (or end), summed over sessions; no gaps between a kill and a resume.
+  std::optional<double> active_seconds;
+  std::int64_t active_steps = 0;
 
   // Raw extrinsic return per step of an episode: extrinsic / strength / length, in (-1, 0] for
   // the paper's reward (docs/reports.md "Normalisation").
