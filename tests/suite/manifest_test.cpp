@@ -23,10 +23,13 @@ std::string Command(const std::string& cmd) {
 TEST(Manifest, RecordsTheCommitTheBinaryWasBuiltFrom) {
   const std::string commit = BuildGitCommit();
   ASSERT_TRUE(commit == "unknown" || std::regex_match(commit, std::regex("[0-9a-f]{40}"))) << commit;
-  // Tests run in the source tree right after the build, so the tree's HEAD is the built commit.
+  // Tests run in the source tree: the built commit is HEAD, or an ancestor of it if commits were
+  // made after the build.
   const std::string head = Command("git rev-parse HEAD 2>/dev/null");
   if (head.empty()) GTEST_SKIP() << "not a git checkout, or no git";
-  EXPECT_EQ(commit, head);
+  ASSERT_NE(commit, "unknown") << "built in a git checkout, yet no commit was recorded";
+  EXPECT_EQ(Command("git merge-base --is-ancestor " + commit + " HEAD && echo yes"), "yes")
+      << commit << " is not HEAD (" << head << ") or an ancestor of it";
 }
 
 TEST(Manifest, HasTheContractFields) {
