@@ -113,25 +113,34 @@ Figure LearningCurvesFigure(
 }
 
 std::string HeatmapCsv(const std::vector<HeatmapCell>& cells) {
-  std::string out = "ix,iy,x_mm,y_mm,exposure,success_rate,tear_rate\n";
+  std::string out = "ix,iy,x_mm,y_mm,exposure,success_rate,tear_rate,grasp_rate,grasp_to_tumour_mm\n";
   for (const HeatmapCell& c : cells) {
     out += CsvLine({std::to_string(c.ix), std::to_string(c.iy), FormatNumber(c.x_mm),
                     FormatNumber(c.y_mm), FormatNumber(c.exposure), FormatNumber(c.success_rate),
-                    FormatNumber(c.tear_rate)});
+                    FormatNumber(c.tear_rate), FormatNumber(c.grasp_rate),
+                    FormatNumber(c.grasp_to_tumour_mm)});
   }
   return out;
 }
 
-Figure HeatmapFigure(const std::string& backend,
-                     const std::map<std::string, std::vector<HeatmapCell>, AlgoOrder>& cells,
-                     const SceneOutline& o) {
+namespace {
+
+// What one kind of grid heatmap shows: a column of HeatmapCsv, its colour range and labels.
+struct GridMetric {
+  std::string name, title, caption, heading, cblabel;
+  int column = 5;           // 1-based column of HeatmapCsv
+  double lo = 0, hi = 1;    // colour range
+  bool bright_is_low = false;  // palette reversed: low values bright (e.g. near the tumour)
+  std::string format;       // printf format of the cell labels
+};
+
+Figure GridHeatmap(const GridMetric& m, const std::string& backend,
+                   const std::map<std::string, std::vector<HeatmapCell>, AlgoOrder>& cells,
+                   const SceneOutline& o) {
   Figure f;
-  f.name = "exposure_heatmap-" + backend;
-  f.title = "Tumour exposure over the start grid, " + backend + " (Fig. 5)";
-  f.caption = "TE from each of the " + std::to_string(o.nx * o.ny) +
-              " grid starts (unsuccessful episodes count 0), mean over seeds, policies trained "
-              "and evaluated on " + backend + "; the fat boundary dashed red, the attachment solid "
-              "red. Each cell's value is written below and right of its start.";
+  f.name = m.name + "-" + backend;
+  f.title = m.title;
+  f.caption = m.caption;
   const int panels = static_cast<int>(cells.size());
   f.width_scale = panels > 1 ? 0.75 * panels : 1.0;
   f.height_scale = 1.1;
@@ -145,9 +154,19 @@ Figure HeatmapFigure(const std::string& backend,
     ax1 = o.fat_x_mm[1];
     ay0 = ay1 = o.attachment == "y_min" ? o.fat_y_mm[0] : o.fat_y_mm[1];
   }
+  // Viridis; labels dark on the bright 40% of the range, light elsewhere.
+  const char* viridis[5] = {"#440154", "#3b528b", "#21918c", "#5ec962", "#fde725"};
+  std::string palette = "set palette defined (";
+  for (int i = 0; i < 5; ++i) {
+    palette += (i ? ", " : "") + FormatNumber(0.25 * i) + " \"" + viridis[m.bright_is_low ? 4 - i : i] + "\"";
+  }
+  palette += ")\n";
+  const double split = m.bright_is_low ? m.lo + 0.4 * (m.hi - m.lo) : m.lo + 0.6 * (m.hi - m.lo);
+  const std::string col = "$" + std::to_string(m.column);
+  const std::string dark_cells = m.bright_is_low ? col + " > " + FormatNumber(split) : col + " < " + FormatNumber(split);
   std::ostringstream b;
-  b << "set multiplot layout 1," << std::max(panels, 1) << " title "
-    << GnuplotQuote("Tumour exposure (TE) by start position, " + backend) << "\n"
+  b << "set multiplot layout 1," << std::max(panels, 1) << " title " << GnuplotQuote(m.heading + ", " + backend)
+    << "\n"
     << "set size ratio -1\n"
     << "set xrange [" << FormatNumber(std::min(o.grid_x_mm[0] - dx / 2, o.fat_x_mm[0] - 1)) << ":"
     << FormatNumber(std::max(o.grid_x_mm[1] + dx / 2, o.fat_x_mm[1] + 1)) << "]\n"
@@ -155,10 +174,9 @@ Figure HeatmapFigure(const std::string& backend,
     << FormatNumber(std::max(o.grid_y_mm[1] + dy / 2, o.fat_y_mm[1] + 1)) << "]\n"
     << "set xlabel \"x (mm)\"\n"
     << "set ylabel \"y (mm)\"\n"
-    << "set cbrange [0:1]\n"
-    << "set cblabel \"TE\"\n"
-    << "set palette defined (0 \"#440154\", 0.25 \"#3b528b\", 0.5 \"#21918c\", 0.75 \"#5ec962\", "
-       "1 \"#fde725\")\n"
+    << "set cbrange [" << FormatNumber(m.lo) << ":" << FormatNumber(m.hi) << "]\n"
+    << "set cblabel " << GnuplotQuote(m.cblabel) << "\n"
+    << palette
     << "set tics out\n"
     << "# The fat boundary (dashed) and its attachment (solid), from the scene file.\n"
     << "set object 1 rectangle from " << FormatNumber(o.fat_x_mm[0]) << ","
@@ -170,19 +188,60 @@ Figure HeatmapFigure(const std::string& backend,
     << " nohead front lc rgb \"red\" dashtype 1 linewidth 4\n";
   char letter = 'a';
   for (const auto& [algo, grid] : cells) {
-    const std::string file = "exposure_heatmap-" + backend + "-" + algo + ".csv";
+    const std::string file = m.name + "-" + backend + "-" + algo + ".csv";
     f.data[file] = HeatmapCsv(grid);
     const std::string q = GnuplotQuote(file);
+    const std::string label = "sprintf(\"" + m.format + "\", " + col + ")";
     b << "set title " << GnuplotQuote(std::string("(") + letter++ + ") " + Label(algo)) << "\n"
-      << "plot " << q << " skip 1 using 3:4:5 with image notitle, \\\n"
-      << "     " << q << " skip 1 using 3:4:($5 < 0.6 ? sprintf(\"%.2f\", $5) : \"\") "
+      << "plot " << q << " skip 1 using 3:4:" << m.column << " with image notitle, \\\n"
+      << "     " << q << " skip 1 using 3:4:(" << dark_cells << " ? " << label << " : \"\") "
       << "with labels left offset 0.3,-0.6 font \",8\" tc rgb \"white\" notitle, \\\n"
-      << "     " << q << " skip 1 using 3:4:($5 >= 0.6 ? sprintf(\"%.2f\", $5) : \"\") "
+      << "     " << q << " skip 1 using 3:4:(" << dark_cells << " ? \"\" : " << label << ") "
       << "with labels left offset 0.3,-0.6 font \",8\" tc rgb \"black\" notitle\n";
   }
   b << "unset multiplot\n";
   f.body = b.str();
   return f;
+}
+
+}  // namespace
+
+Figure HeatmapFigure(const std::string& backend,
+                     const std::map<std::string, std::vector<HeatmapCell>, AlgoOrder>& cells,
+                     const SceneOutline& o) {
+  GridMetric m;
+  m.name = "exposure_heatmap";
+  m.title = "Tumour exposure over the start grid, " + backend + " (Fig. 5)";
+  m.caption = "TE from each of the " + std::to_string(o.nx * o.ny) +
+              " grid starts (unsuccessful episodes count 0), mean over seeds, policies trained "
+              "and evaluated on " + backend + "; the fat boundary dashed red, the attachment solid "
+              "red. Each cell's value is written below and right of its start.";
+  m.heading = "Tumour exposure (TE) by start position";
+  m.cblabel = "TE";
+  m.column = 5;
+  m.format = "%.2f";
+  return GridHeatmap(m, backend, cells, o);
+}
+
+Figure GraspHeatmapFigure(const std::string& backend,
+                          const std::map<std::string, std::vector<HeatmapCell>, AlgoOrder>& cells,
+                          const SceneOutline& o) {
+  GridMetric m;
+  m.name = "grasp_heatmap";
+  m.title = "Where the policies grasp, by start, " + backend;
+  m.caption = "Horizontal distance from the first grasp to the tumour centre (mm) from each of the " +
+              std::to_string(o.nx * o.ny) + " grid starts, mean over the seeds that grasped (blank: "
+              "none did), policies trained and evaluated on " + backend + ". Bright: near the "
+              "tumour; dark: far from it, towards the attachment (solid red). The paper explains "
+              "Fig. 5 by this: PPO started above the attachment grasps near it, GAIL near the tumour.";
+  m.heading = "Grasp distance to the tumour by start position";
+  m.cblabel = "grasp to tumour (mm)";
+  m.column = 9;
+  m.lo = 0;
+  m.hi = 40;
+  m.bright_is_low = true;
+  m.format = "%.0f";
+  return GridHeatmap(m, backend, cells, o);
 }
 
 FieldSlice FieldSliceOf(const SceneOutline& o, double y_mm) {

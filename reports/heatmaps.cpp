@@ -20,6 +20,7 @@ std::vector<HeatmapCell> ExposureGrid(const std::vector<const EvaluationRecord*>
       cells.push_back(c);
     }
   }
+  std::vector<double> grasp_sum(n, 0.0);
   for (const EvaluationRecord* e : evaluations) {
     if (e->per_start.size() != n) {
       throw Error("heatmap: evaluation on " + e->backend + " has " +
@@ -29,13 +30,20 @@ std::vector<HeatmapCell> ExposureGrid(const std::vector<const EvaluationRecord*>
       cells[i].exposure += e->per_start[i].CountedExposure();
       cells[i].success_rate += e->per_start[i].success;
       cells[i].tear_rate += e->per_start[i].tear;
+      if (const auto& g = e->per_start[i].grasp_to_tumour_mm) {
+        cells[i].grasp_rate += 1;
+        grasp_sum[i] += *g;
+      }
     }
   }
   const double k = 1.0 / static_cast<double>(evaluations.size());
-  for (HeatmapCell& c : cells) {
+  for (size_t i = 0; i < n; ++i) {
+    HeatmapCell& c = cells[i];
     c.exposure *= k;
     c.success_rate *= k;
     c.tear_rate *= k;
+    c.grasp_to_tumour_mm = c.grasp_rate > 0 ? grasp_sum[i] / c.grasp_rate : NAN;
+    c.grasp_rate *= k;
   }
   return cells;
 }

@@ -87,7 +87,7 @@ std::map<std::string, std::map<std::string, double>> Separations(const Context& 
   return separations;
 }
 
-// One figure per training backend, from the evaluations on that backend.
+// Two figures per training backend (exposure, grasp distance), from the evaluations on it.
 std::vector<Figure> HeatmapFigures(const Context& c) {
   std::vector<Figure> heatmaps;
   for (const auto& [backend, by_algo] : c.groups) {
@@ -100,7 +100,10 @@ std::vector<Figure> HeatmapFigures(const Context& c) {
       }
       if (!evals.empty()) cells[algo] = ExposureGrid(evals, c.outline);
     }
-    if (!cells.empty()) heatmaps.push_back(HeatmapFigure(backend, cells, c.outline));
+    if (!cells.empty()) {
+      heatmaps.push_back(HeatmapFigure(backend, cells, c.outline));
+      heatmaps.push_back(GraspHeatmapFigure(backend, cells, c.outline));
+    }
   }
   return heatmaps;
 }
@@ -171,8 +174,8 @@ ReportSummary WriteReport(const fs::path& runs_dir, const fs::path& out_dir,
 
   const Table efficiency = SampleEfficiencyTable(c, curves), ate = AteTable(c),
               transfer = TransferTable(c), speed = SpeedTable(c), runs_table = RunsTable(c),
-              field_table = PolicyFieldTable(c);
-  for (const Table* t : {&ate, &efficiency, &transfer, &speed, &runs_table}) WriteTable(*t, tables);
+              field_table = PolicyFieldTable(c), grasp = GraspTable(c);
+  for (const Table* t : {&ate, &grasp, &efficiency, &transfer, &speed, &runs_table}) WriteTable(*t, tables);
   if (!field_table.rows.empty()) WriteTable(field_table, tables);
 
   // index.html. No absolute paths in it: the same runs give the same page wherever they are.
@@ -188,7 +191,7 @@ ReportSummary WriteReport(const fs::path& runs_dir, const fs::path& out_dir,
   for (const Figure& f : curve_figures) lc += FigureHtml(f, "figures/");
   for (const Figure& f : heatmaps) hm += FigureHtml(f, "figures/");
   sections.push_back({"Learning curves", lc + TableHtml(efficiency, "tables/")});
-  sections.push_back({"Tumour exposure", hm + TableHtml(ate, "tables/")});
+  sections.push_back({"Tumour exposure", hm + TableHtml(ate, "tables/") + TableHtml(grasp, "tables/")});
   sections.push_back({"Backend comparison",
                       TableHtml(transfer, "tables/") + TableHtml(speed, "tables/")});
   if (!fields.empty()) {

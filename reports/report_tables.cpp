@@ -203,6 +203,58 @@ Table RunsTable(const Context& c) {
   return t;
 }
 
+namespace {
+// Is grid start (ix, iy) over the third of the fat nearest its attached edge?
+bool NearAttachment(const SceneOutline& o, int ix, int iy) {
+  const auto p = o.GridPoint(ix, iy);
+  const double wx = o.fat_x_mm[1] - o.fat_x_mm[0], wy = o.fat_y_mm[1] - o.fat_y_mm[0];
+  const double tol = 1e-9;
+  if (o.attachment == "x_min") return p[0] - o.fat_x_mm[0] <= wx / 3 + tol;
+  if (o.attachment == "x_max") return o.fat_x_mm[1] - p[0] <= wx / 3 + tol;
+  if (o.attachment == "y_min") return p[1] - o.fat_y_mm[0] <= wy / 3 + tol;
+  return o.fat_y_mm[1] - p[1] <= wy / 3 + tol;
+}
+}  // namespace
+
+Table GraspTable(const Context& c) {
+  Table t;
+  t.name = "grasp";
+  t.caption = "Where the policies grasp: horizontal distance from the first grasp to the tumour "
+              "centre (mm), evaluated on the training backend";
+  t.notes = "Means over seeds and grid starts of the episodes that grasped. 'Near the attachment': "
+            "the starts over the third of the fat nearest its attached edge; 'elsewhere': the "
+            "rest. The paper (Sec. V-A): started above the attachment, PPO grasps near it and "
+            "exposes little; GAIL grasps near the tumour from every start.";
+  t.columns = {"Backend", "Algorithm", "Seeds", "Grasp rate", "All starts", "Near the attachment",
+               "Elsewhere"};
+  for (const auto& [backend, by_algo] : c.groups) {
+    for (const auto& [algo, runs] : by_algo) {
+      std::vector<double> all, near, rest;
+      int starts = 0, seeds = 0;
+      for (const RunRecord* r : runs) {
+        auto it = r->evaluations.find(backend);
+        if (it == r->evaluations.end()) continue;
+        ++seeds;
+        const auto& per = it->second.per_start;
+        for (size_t i = 0; i < per.size(); ++i) {
+          ++starts;
+          if (!per[i].grasp_to_tumour_mm) continue;
+          const double g = *per[i].grasp_to_tumour_mm;
+          all.push_back(g);
+          const int ix = static_cast<int>(i % c.outline.nx), iy = static_cast<int>(i / c.outline.nx);
+          (NearAttachment(c.outline, ix, iy) ? near : rest).push_back(g);
+        }
+      }
+      if (seeds == 0) continue;
+      t.rows.push_back({backend, algo, std::to_string(seeds),
+                        FormatFixed(static_cast<double>(all.size()) / starts, 3),
+                        FormatFixed(Mean(all), 1), FormatFixed(Mean(near), 1),
+                        FormatFixed(Mean(rest), 1)});
+    }
+  }
+  return t;
+}
+
 Table PolicyFieldTable(const Context& c) {
   Table t;
   t.name = "policy_fields";

@@ -167,6 +167,12 @@ EvaluationRecord ReadEvaluation(const fs::path& path, const SceneOutline& outlin
     rec.success = s.Boolean("success");
     rec.tear = s.Boolean("tear");
     rec.steps = s.Integer("steps", 0);
+    const json& g = s.Get("grasp_to_tumour_mm");
+    if (g.is_number() && g.get<double>() >= 0) {
+      rec.grasp_to_tumour_mm = g.get<double>();
+    } else if (!g.is_null()) {
+      throw Error(where + ".grasp_to_tumour_mm: expected a number >= 0 or null");
+    }
     const json& x = s.Get("exposure");
     if (x.is_number()) {
       rec.exposure = x.get<double>();

@@ -56,6 +56,32 @@ TEST(Heatmaps, CsvRowsFollowTheGrid) {
   EXPECT_EQ(t.rows[8][4], "0.08");
 }
 
+TEST(Heatmaps, GraspDistanceIsTheMeanOverTheSeedsThatGrasped) {
+  const SceneOutline o;
+  EvaluationRecord a = Eval(0.0), b = Eval(0.0);
+  a.per_start[3].grasp_to_tumour_mm = 10.0;
+  b.per_start[3].grasp_to_tumour_mm = 20.0;
+  a.per_start[4].grasp_to_tumour_mm = 6.0;  // b never grasped from start 4
+  const std::vector<HeatmapCell> cells = ExposureGrid({&a, &b}, o);
+  EXPECT_DOUBLE_EQ(cells[3].grasp_to_tumour_mm, 15.0);
+  EXPECT_DOUBLE_EQ(cells[3].grasp_rate, 1.0);
+  EXPECT_DOUBLE_EQ(cells[4].grasp_to_tumour_mm, 6.0);
+  EXPECT_DOUBLE_EQ(cells[4].grasp_rate, 0.5);
+  EXPECT_TRUE(std::isnan(cells[5].grasp_to_tumour_mm));
+  EXPECT_DOUBLE_EQ(cells[5].grasp_rate, 0.0);
+  const Table t = ParseCsv(HeatmapCsv(cells), "heatmap.csv");
+  EXPECT_EQ(t.columns[7], "grasp_rate");
+  EXPECT_EQ(t.columns[8], "grasp_to_tumour_mm");
+  EXPECT_EQ(t.rows[3][8], "15");
+  EXPECT_EQ(t.rows[5][8], "");  // never grasped: an empty cell, which gnuplot leaves blank
+  // The figure colours by that column, bright near the tumour.
+  const Figure f = GraspHeatmapFigure("bullet", {{"ppo", cells}}, o);
+  EXPECT_EQ(f.name, "grasp_heatmap-bullet");
+  EXPECT_NE(f.body.find("using 3:4:9 with image"), std::string::npos) << f.body;
+  EXPECT_NE(f.body.find("set cbrange [0:40]"), std::string::npos) << f.body;
+  EXPECT_NE(f.body.find("0 \"#fde725\""), std::string::npos) << f.body;
+}
+
 TEST(Heatmaps, RefusesAWrongNumberOfStarts) {
   const SceneOutline o;
   EvaluationRecord e = Eval(0.0);

@@ -39,11 +39,12 @@ TEST(Report, WritesEveryFigureTableAndThePage) {
   EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
   const fs::path out = d.path() / "report";
   std::vector<std::string> expected = {"index.html"};
-  for (const char* t : {"ate", "sample_efficiency", "transfer", "speed", "runs", "policy_fields"}) {
+  for (const char* t : {"ate", "grasp", "sample_efficiency", "transfer", "speed", "runs", "policy_fields"}) {
     for (const char* ext : {".md", ".tex", ".csv"}) expected.push_back(std::string("tables/") + t + ext);
   }
   std::vector<std::string> figures = {"learning_curves", "exposure_heatmap-bullet",
-                                      "exposure_heatmap-simbody"};
+                                      "exposure_heatmap-simbody", "grasp_heatmap-bullet",
+                                      "grasp_heatmap-simbody"};
   for (const char* b : {"bullet", "simbody"}) {
     for (const char* a : {"ppo", "gail"}) {
       figures.push_back(std::string("policy_field-") + b + "-" + a);
@@ -60,6 +61,7 @@ TEST(Report, WritesEveryFigureTableAndThePage) {
     for (const char* a : {"ppo", "gail"}) {
       expected.push_back(std::string("figures/learning_curves-") + b + "-" + a + ".csv");
       expected.push_back(std::string("figures/exposure_heatmap-") + b + "-" + a + ".csv");
+      expected.push_back(std::string("figures/grasp_heatmap-") + b + "-" + a + ".csv");
     }
   }
   expected.push_back("figures/learning_curves.csv");
@@ -92,6 +94,15 @@ TEST(Report, WritesEveryFigureTableAndThePage) {
   EXPECT_EQ(fields.rows[0][3].substr(0, 4), "1.00");
   EXPECT_EQ(fields.rows[0][4].substr(0, 4), "0.50");
   EXPECT_EQ(fields.rows[1][4].substr(0, 4), "1.00");
+  // The grasp table: the fake PPO grasps 35 mm from the tumour when started at x < -10 mm (two
+  // of the three grid columns over the attachment third), 4 mm elsewhere; GAIL 4 mm everywhere.
+  const Table grasp = ParseCsv(ReadFile(out / "tables/grasp.csv"), "grasp.csv");
+  ASSERT_EQ(grasp.rows.size(), 4u);
+  EXPECT_EQ(grasp.rows[0][1], "ppo");
+  EXPECT_EQ(grasp.rows[0][3], "1.000");
+  EXPECT_EQ(grasp.rows[0][5], "24.7");
+  EXPECT_EQ(grasp.rows[0][6], "4.0");
+  EXPECT_EQ(grasp.rows[1][5], "4.0");
   // The speed table: wall time includes the fake runs' hour between sessions; training time not.
   const Table speed = ParseCsv(ReadFile(out / "tables/speed.csv"), "speed.csv");
   ASSERT_EQ(speed.columns.size(), 8u);

@@ -166,6 +166,14 @@ TEST(Runs, ConfigStrengthIsRequired) {
   EXPECT_NE(e.find("reward_signals.extrinsic.strength"), std::string::npos) << e;
 }
 
+TEST(Runs, GraspDistanceMustBeANumberOrNull) {
+  TestDir d;
+  const fs::path run = OneRun(d.path());
+  Replace(run / "evaluation-bullet.json", "\"grasp_to_tumour_mm\": 4.0", "\"grasp_to_tumour_mm\": \"near\"");
+  const std::string e = ErrorOf(d.path());
+  EXPECT_NE(e.find(".grasp_to_tumour_mm: expected a number >= 0 or null"), std::string::npos) << e;
+}
+
 TEST(Runs, EvaluationInAnotherOrderIsRefused) {
   TestDir d;
   const fs::path run = OneRun(d.path());

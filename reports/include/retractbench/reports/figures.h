@@ -44,6 +44,12 @@ FieldSlice FieldSliceOf(const SceneOutline& scene, double y_mm);
 Figure PolicyFieldFigure(const std::string& name, const std::string& title,
                          const std::string& field_csv, const FieldSlice& slice);
 
+// Like HeatmapFigure, coloured by the mean horizontal distance from the grasp to the tumour
+// (0-40 mm, bright near); cells no seed grasped from are blank.
+Figure GraspHeatmapFigure(const std::string& backend,
+                          const std::map<std::string, std::vector<HeatmapCell>, AlgoOrder>& cells,
+                          const SceneOutline& outline);
+
 // The CSV of one heatmap panel (grid order), shared by the figure and the tests.
 std::string HeatmapCsv(const std::vector<HeatmapCell>& cells);
 

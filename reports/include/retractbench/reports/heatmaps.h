@@ -1,5 +1,7 @@
 #pragma once
-// Exposure heatmaps (paper Fig. 5): TE per start of the 7x7 grid, mean over seeds.
+// Heatmaps over the 7x7 start grid, means over seeds: tumour exposure (paper Fig. 5) and where
+// the policy grasped (the paper's explanation of Fig. 5).
+#include <cmath>
 #include <vector>
 
 #include "retractbench/reports/runs.h"
@@ -12,6 +14,8 @@ struct HeatmapCell {
   double exposure = 0;      // mean over seeds of the counted TE (0 when unsuccessful)
   double success_rate = 0;  // fraction of seeds that succeeded from this start
   double tear_rate = 0;
+  double grasp_rate = 0;                 // fraction of seeds that grasped from this start
+  double grasp_to_tumour_mm = NAN;       // mean over the seeds that grasped; NaN if none did
 };
 
 // Cells in grid order (index iy * nx + ix, x fastest). Every evaluation must have nx * ny starts.

@@ -43,6 +43,8 @@ struct StartRecord {
   std::optional<double> exposure;  // TE; absent when the episode did not succeed
   bool tear = false;
   std::int64_t steps = 0;
+  // Horizontal distance from the first grasp to the tumour centre; absent if it never grasped.
+  std::optional<double> grasp_to_tumour_mm;
   // TE as the ATE counts it: unsuccessful episodes (or a missing TE) count 0.
   double CountedExposure() const { return success && exposure ? *exposure : 0.0; }
 };
