@@ -45,7 +45,8 @@ Figure LearningCurvesFigure(
   Figure f;
   f.name = "learning_curves";
   f.title = "Learning curves (Fig. 4)";
-  f.caption = "Normalised episode reward (raw extrinsic return / episode length, in [-1, 0]) "
+  f.caption = "Normalised cumulative reward (raw extrinsic episode return / the task's maximum "
+              "episode length, in [-1, 0]; an episode ending early at p_T scores near 0) "
               "against environment steps, mean over seeds in " + std::to_string(options.bins) +
               " equal step bins with the min-max band across seeds; dotted lines mark the "
               "sample-efficiency levels, dashed lines where an algorithm separates from PPO.";

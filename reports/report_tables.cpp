@@ -92,8 +92,9 @@ Table SampleEfficiencyTable(const Context& c,
       t.rows.push_back(row);
     }
   }
-  t.notes = "Normalised reward = raw extrinsic episode return / episode length (the mean reward "
-            "per step, in [-1, 0]); curves are means over seeds in " +
+  t.notes = "Normalised reward = raw extrinsic episode return / the task's maximum episode length "
+            "(the paper's cumulative reward normalised to [-1, 0]: an episode that never grasps "
+            "scores below -0.5, one that ends at p_T early scores near 0); curves are means over seeds in " +
             std::to_string(c.options.curves.bins) +
             " equal step bins, steps given at bin centres (M: millions, k: thousands). A level is reached at the "
             "first bin whose mean is at or above it. An algorithm separates from " +

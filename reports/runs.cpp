@@ -100,7 +100,7 @@ double ParseCell(const std::string& cell, const std::string& where) {
   return v;
 }
 
-std::vector<EpisodeRecord> ReadEpisodes(const fs::path& path) {
+std::vector<EpisodeRecord> ReadEpisodes(const fs::path& path, std::int64_t max_length) {
   std::istringstream in(ReadFile(path));
   std::string line;
   if (!std::getline(in, line)) throw Error(path.string() + ":1: empty file, expected a header");
@@ -128,7 +128,10 @@ std::vector<EpisodeRecord> ReadEpisodes(const fs::path& path) {
     r.step = static_cast<std::int64_t>(ParseCell(cells[c_step], where + ": column 'step'"));
     r.length = static_cast<std::int64_t>(ParseCell(cells[c_length], where + ": column 'length'"));
     r.extrinsic = ParseCell(cells[c_extrinsic], where + ": column 'reward_extrinsic'");
-    if (r.length < 1) throw Error(where + ": column 'length': expected an integer >= 1");
+    if (r.length < 1 || r.length > max_length) {
+      throw Error(where + ": column 'length': expected an integer in [1, " + std::to_string(max_length) +
+                  "] (the scene's task.max_steps)");
+    }
     if (!rows.empty() && r.step < rows.back().step) {
       throw Error(where + ": column 'step': decreases (rows must be in training order)");
     }
@@ -303,6 +306,7 @@ SceneOutline LoadSceneOutline(const fs::path& scene_file) {
   o.tumour_centre_mm = vector3(tumour, "centre_mm");
   o.tumour_radius_mm = tumour.Number("radius_mm");
   o.target_mm = vector3(scene, "target_mm");
+  o.max_episode_steps = scene.Map("task").Integer("max_steps", 1, 1000000000);
   return o;
 }
 
@@ -320,7 +324,7 @@ double ParseUtcTime(const std::string& text, const std::string& where) {
 }
 
 double RunRecord::NormalisedReward(const EpisodeRecord& e) const {
-  return e.extrinsic / extrinsic_strength / static_cast<double>(e.length);
+  return e.extrinsic / extrinsic_strength / static_cast<double>(max_episode_steps);
 }
 
 std::optional<double> RunRecord::WallSeconds() const {
@@ -355,7 +359,8 @@ RunRecord LoadRun(const fs::path& dir, const SceneOutline& outline) {
   run.extrinsic_strength =
       config.Map("reward_signals").Map("extrinsic").Number("strength", 1e-9, 1e9);
 
-  run.episodes = ReadEpisodes(dir / "episodes.csv");
+  run.max_episode_steps = outline.max_episode_steps;
+  run.episodes = ReadEpisodes(dir / "episodes.csv", outline.max_episode_steps);
   if (!fs::exists(dir / "updates.csv")) {
     throw Error((dir / "updates.csv").string() + ": missing (every run folder has one)");
   }

@@ -9,13 +9,20 @@
 namespace rb {
 namespace {
 
-TEST(Normalisation, DividesByStrengthAndLength) {
+TEST(Normalisation, DividesByStrengthAndTheLongestEpisode) {
   RunRecord run;
   run.extrinsic_strength = 0.2;
+  run.max_episode_steps = 2500;
   // A GAIL run logs the extrinsic sum times 0.2: raw return -1000 over 2500 steps -> -0.4.
   EXPECT_DOUBLE_EQ(run.NormalisedReward({2500, 2500, -200.0}), -0.4);
   run.extrinsic_strength = 1.0;
-  EXPECT_DOUBLE_EQ(run.NormalisedReward({5000, 1000, -900.0}), -0.9);
+  // An episode that ends at step 1000 with return -900 scores -0.36: it stopped collecting
+  // negative rewards, as the paper's cumulative reward counts it. (Per step it would be -0.9.)
+  EXPECT_DOUBLE_EQ(run.NormalisedReward({5000, 1000, -900.0}), -0.36);
+  // The paper's task: a success after 110 steps (60 approaching at about -0.56, 50 retracting)
+  // beats holding the flap 30 mm from p_T for the whole episode.
+  const double success = -(60 * 0.56 + 50 * 0.04), hold = -(100 * 0.56 + 2400 * 0.077);
+  EXPECT_GT(run.NormalisedReward({0, 110, success}), run.NormalisedReward({0, 2500, hold}));
 }
 
 TEST(LearningCurves, BinsByStepAndCarriesEmptyBinsForward) {

@@ -23,9 +23,10 @@ struct ReportOptions {
   // The evaluation grid, if a suite overrode the scene's (0: the scene's nx x ny).
   int grid_nx = 0, grid_ny = 0;
   CurveOptions curves;  // 50 bins over the training steps
-  // Normalised-reward levels of the sample-efficiency table: -0.5 is the grasp (the paper's
-  // reward is below -0.5 before the grasp and above after), -0.3 a retraction well under way.
-  std::vector<double> reward_levels = {-0.5, -0.3};
+  // Normalised-reward levels of the sample-efficiency table (docs/reports.md): -0.5, grasping
+  // (an episode that never grasps scores below -0.5); -0.05, retracting (an episode that ends
+  // at p_T, or grasps early and holds the tip within about 1 cm of it).
+  std::vector<double> reward_levels = {-0.5, -0.05};
   // Separation steps are measured for every other algorithm against this one.
   std::string baseline_algo = "ppo";
   // ... when its mean curve exceeds the baseline's max over seeds by more than this (5 % of the

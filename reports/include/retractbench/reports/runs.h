@@ -19,6 +19,7 @@ struct SceneOutline {
   std::string attachment = "x_min";  // the pinned edge: x_min | x_max | y_min | y_max
   std::array<double, 2> grid_x_mm{-25, 45}, grid_y_mm{-30, 30};
   int nx = 7, ny = 7;
+  std::int64_t max_episode_steps = 2500;  // the task's truncation (task: max_steps)
   // The shapes the policy-field figures outline, and p_T.
   std::array<double, 3> kidney_centre_mm{0, 0, 0}, kidney_semi_axes_mm{55, 30, 25};
   std::array<double, 3> tumour_centre_mm{15, 0, 26}, target_mm{-20, 0, 65};
@@ -27,8 +28,8 @@ struct SceneOutline {
   // Start position of grid cell (ix, iy), the order of per_start: index iy * nx + ix.
   std::array<double, 2> GridPoint(int ix, int iy) const;
 };
-// Reads the `fat:`, `evaluation_grid:`, `kidney:`, `tumour:` and `target_mm` keys of a scene
-// file (other keys are ignored).
+// Reads the `fat:`, `evaluation_grid:`, `kidney:`, `tumour:`, `target_mm` and `task: max_steps`
+// keys of a scene file (other keys are ignored).
 SceneOutline LoadSceneOutline(const std::filesystem::path& scene_file);
 
 struct EpisodeRecord {
@@ -84,8 +85,10 @@ struct RunRecord {
   std::optional<double> active_seconds;
   std::int64_t active_steps = 0;
 
-  // Raw extrinsic return per step of an episode: extrinsic / strength / length, in (-1, 0] for
-  // the paper's reward (docs/reports.md "Normalisation").
+  std::int64_t max_episode_steps = 2500;  // from the scene: the longest an episode can run
+  // The paper's normalised cumulative reward: raw extrinsic return / max_episode_steps, in
+  // (-1, 0] for the paper's reward; an episode that succeeds early scores near 0
+  // (docs/reports.md "Normalisation").
   double NormalisedReward(const EpisodeRecord& e) const;
   // Wall-clock seconds from start_time to end_time; nullopt if either is absent.
   std::optional<double> WallSeconds() const;
