@@ -69,9 +69,9 @@ Figure LearningCurvesFigure(
   const double scale = millions ? 1e6 : 1e3;
   std::ostringstream b;
   b << "set multiplot layout 1," << std::max(panels, 1) << " title "
-    << GnuplotQuote("Normalised episode reward, mean and min-max over seeds") << "\n"
+    << GnuplotQuote("Normalised cumulative reward, mean and min-max over seeds") << "\n"
     << "set xlabel \"Environment steps (" << (millions ? "millions" : "thousands") << ")\"\n"
-    << "set ylabel \"Normalised episode reward\"\n"
+    << "set ylabel \"Normalised cumulative reward\"\n"
     << "set xrange [0:" << FormatNumber(total_steps / scale, 10) << "]\n"
     << "set yrange [-1:0]\n"
     << "set format x \"%g\"\n"
