@@ -28,6 +28,7 @@ Context LoadContext(const fs::path& runs_dir, const ReportOptions& options) {
     c.outline.nx = options.grid_nx;
     c.outline.ny = options.grid_ny;
   }
+  if (options.max_episode_steps > 0) c.outline.max_episode_steps = options.max_episode_steps;
   c.runs = LoadRuns(runs_dir, c.outline);
   for (const RunRecord& r : c.runs) {
     c.groups[r.backend][r.algo].push_back(&r);

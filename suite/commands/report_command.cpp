@@ -14,7 +14,7 @@ namespace rb {
 void AddReportCommand(CLI::App& app) {
   struct Options {
     std::string runs, out, scene, grid;
-    int bins = 50, resamples = 10000;
+    int bins = 50, resamples = 10000, episode_steps = 0;
     std::uint64_t bootstrap_seed = 2021;
     bool json = false, no_render = false;
   };
@@ -25,6 +25,9 @@ void AddReportCommand(CLI::App& app) {
   cmd->add_option("--out", opt->out, "Report folder (created; files in it are replaced)")->required();
   cmd->add_option("--scene", opt->scene, "Scene file for the fat outline (default: the shipped one)");
   cmd->add_option("--grid", opt->grid, "NXxNY evaluation grid, if not the scene's (e.g. 7x7)");
+  cmd->add_option("--episode-steps", opt->episode_steps,
+                  "Longest episode, if a suite overrode the scene's task.max_steps (0: the scene's)")
+      ->capture_default_str()->check(CLI::Range(0, 1000000000));
   cmd->add_option("--bins", opt->bins, "Step bins of the learning curves")
       ->capture_default_str()->check(CLI::Range(1, 10000));
   cmd->add_option("--resamples", opt->resamples, "Bootstrap resamples")
@@ -36,6 +39,7 @@ void AddReportCommand(CLI::App& app) {
     ReportOptions o;
     o.scene = opt->scene.empty() ? DefaultScenePath() : std::filesystem::path(opt->scene);
     o.curves.bins = opt->bins;
+    o.max_episode_steps = opt->episode_steps;
     if (!opt->grid.empty()) {
       char x = 0;
       std::istringstream in(opt->grid);

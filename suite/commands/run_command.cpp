@@ -80,13 +80,15 @@ void AddRunCommand(CLI::App& app) {
       ro.scene = suite.scene_path;
       ro.grid_nx = suite.evaluation.nx;
       ro.grid_ny = suite.evaluation.ny;
+      ro.max_episode_steps = suite.episode_steps;
       const ReportSummary s = WriteReport(runs, out / "report", ro);
       for (const std::string& w : s.warnings) std::cerr << "run: report warning: " << w << "\n";
     } else {
       RunSlurm(suite, runs, eo,
                {"report", runs.string(), "--out", (out / "report").string(), "--scene",
                 suite.scene_path.string(), "--grid",
-                std::to_string(suite.evaluation.nx) + "x" + std::to_string(suite.evaluation.ny)});
+                std::to_string(suite.evaluation.nx) + "x" + std::to_string(suite.evaluation.ny),
+                "--episode-steps", std::to_string(suite.episode_steps)});
     }
     std::cerr << "run: all " << total << " jobs done in " << runs.string() << "; report: "
               << (out / "report" / "index.html").string() << "\n";

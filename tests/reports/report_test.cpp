@@ -154,6 +154,37 @@ TEST(Report, UnfinishedRunsAndMissingEvaluationsAreWarnings) {
             std::string::npos);
 }
 
+TEST(Report, ASuitesShorterEpisodesSetTheNormalisation) {
+  TestDir d;
+  FakeRunsOptions f;
+  f.backends = {"bullet"};
+  f.algos = {"ppo"};
+  f.seeds = 1;
+  f.steps = 60000;
+  f.episode_length = 600;  // a suite's episode_steps: 600
+  WriteFakeRuns(d.path() / "runs", f);
+  ReportOptions o = Options();
+  o.gnuplot.render = false;
+  // Against the scene's 2500 steps, the last bin's mean is a quarter of what it is against 600.
+  const auto final_reward = [&](std::int64_t episode_steps) {
+    o.max_episode_steps = episode_steps;
+    WriteReport(d.path() / "runs", d.path() / "report", o);
+    return std::stod(ParseCsv(ReadFile(d.path() / "report/tables/sample_efficiency.csv"), "se.csv").rows[0][5]);
+  };
+  const double own = final_reward(600), scene = final_reward(0);
+  EXPECT_LT(own, 0);
+  EXPECT_NEAR(scene, own * 600 / 2500, 0.002);
+  // Episodes longer than the stated maximum are refused, naming the file and line.
+  o.max_episode_steps = 500;
+  try {
+    WriteReport(d.path() / "runs", d.path() / "report", o);
+    ADD_FAILURE() << "accepted 600-step episodes with a 500-step maximum";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("episodes.csv:2: column 'length': expected an integer in [1, 500]"),
+              std::string::npos) << e.what();
+  }
+}
+
 TEST(Report, BadInputIsRefused) {
   TestDir d;
   SmallRuns(d.path() / "runs");
