@@ -1,5 +1,4 @@
 #include <filesystem>
-#include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -14,8 +13,8 @@
 namespace rb {
 
 // `policy-field --run DIR --out DIR`: where a trained retraction policy moves the tip, gripper
-// open and closed, on an x-z slice; CSV and a figure (docs/RESULTS.md uses it to show why PPO
-// stops short of p_T).
+// open and closed, on an x-z slice; CSV and a figure (e.g. whether a policy that has grasped
+// heads for p_T from above the grasp, or falls back on its approach there).
 void AddPolicyFieldCommand(CLI::App& app) {
   struct Options {
     std::string run, out, scene;
@@ -58,19 +57,13 @@ void AddPolicyFieldCommand(CLI::App& app) {
     const std::string title = "Policy field of " + opt->run + " at y = " + FormatNumber(opt->y_mm) + " mm";
     RenderFigure(PolicyFieldFigure("policy_field", title, csv, slice), out, g);
 
-    // Summary: how often the expected motion heads for the reward's goal (cosine > 0.5).
-    nlohmann::json j = {{"run", opt->run}, {"out", out.string()}, {"points", field.size() / 2}};
-    for (bool grasped : {false, true}) {
-      int toward = 0, still = 0, n = 0;
-      for (const PolicyFieldPoint& p : field) {
-        if (p.grasped != grasped) continue;
-        ++n;
-        if (!std::isfinite(p.cos_to_goal)) ++still;
-        else if (p.cos_to_goal > 0.5) ++toward;
-      }
-      j[grasped ? "grasped" : "open"] = {{"toward_goal_fraction", n ? double(toward) / n : 0.0},
-                                         {"still_fraction", n ? double(still) / n : 0.0}};
-    }
+    // Summary as the report counts it: how often the expected motion heads for the goal.
+    const PolicyFieldRecord summary = ReadPolicyField(out / "policy_field.csv");
+    const nlohmann::json j = {{"run", opt->run},
+                              {"out", out.string()},
+                              {"points", summary.points},
+                              {"open", {{"toward_goal_fraction", summary.open_toward_goal}}},
+                              {"grasped", {{"toward_goal_fraction", summary.grasped_toward_goal}}}};
     if (opt->json) {
       std::cout << j.dump() << "\n";
     } else {
