@@ -116,9 +116,14 @@ std::vector<Figure> PolicyFieldFigures(const Context& c, const FieldSlice& slice
     for (const auto& [algo, runs] : by_algo) {
       for (const RunRecord* r : runs) {
         if (!r->policy_field) continue;
+        FieldSlice extent = slice;  // the scene's shapes, drawn over the file's own grid
+        extent.x_min = r->policy_field->x_min_mm;
+        extent.x_max = r->policy_field->x_max_mm;
+        extent.z_min = r->policy_field->z_min_mm;
+        extent.z_max = r->policy_field->z_max_mm;
         Figure f = PolicyFieldFigure("policy_field-" + backend + "-" + algo,
                                      "Policy field, " + r->name + " (y = 0 mm)", r->policy_field->csv,
-                                     slice);
+                                     extent);
         figures.push_back(std::move(f));
         break;
       }

@@ -258,7 +258,13 @@ PolicyFieldRecord ReadPolicyField(const fs::path& path) {
     if (cells.size() != 9) {
       throw Error(where + ": expected 9 cells, got " + std::to_string(cells.size()));
     }
-    for (int i = 0; i < 8; ++i) ParseCell(cells[i], where + ": column " + std::to_string(i + 1));
+    double v[8];
+    for (int i = 0; i < 8; ++i) v[i] = ParseCell(cells[i], where + ": column " + std::to_string(i + 1));
+    const bool first = points[0] + points[1] == 0;
+    f.x_min_mm = first ? v[0] : std::min(f.x_min_mm, v[0]);
+    f.x_max_mm = first ? v[0] : std::max(f.x_max_mm, v[0]);
+    f.z_min_mm = first ? v[2] : std::min(f.z_min_mm, v[2]);
+    f.z_max_mm = first ? v[2] : std::max(f.z_max_mm, v[2]);
     const std::string& g = cells[3];
     if (g != "0" && g != "1") throw Error(where + ": column 'grasped': expected 0 or 1, got \"" + g + "\"");
     const int panel = g == "1";

@@ -82,6 +82,10 @@ TEST(Runs, PolicyFieldIsReadAndSummarised) {
   EXPECT_DOUBLE_EQ(runs[0].policy_field->open_toward_goal, 1.0);
   EXPECT_DOUBLE_EQ(runs[0].policy_field->grasped_toward_goal, 1.0);
   EXPECT_EQ(runs[0].policy_field->csv, ReadFile(run / "policy_field.csv"));
+  EXPECT_EQ(runs[0].policy_field->x_min_mm, -30);  // the fake grid: x -30..50, z 20..70
+  EXPECT_EQ(runs[0].policy_field->x_max_mm, 50);
+  EXPECT_EQ(runs[0].policy_field->z_min_mm, 20);
+  EXPECT_EQ(runs[0].policy_field->z_max_mm, 70);
 }
 
 TEST(Runs, TimingSumsTheTrainingSessionsWithoutTheGap) {

@@ -63,6 +63,7 @@ struct PolicyFieldRecord {
   std::string csv;  // the file as read
   int points = 0;   // per panel
   double open_toward_goal = 0, grasped_toward_goal = 0;
+  double x_min_mm = 0, x_max_mm = 0, z_min_mm = 0, z_max_mm = 0;  // the grid's extent
 };
 // Checks the header and every row (9 cells, finite numbers, grasped 0 or 1, cos_to_goal empty
 // or in [-1, 1]); throws rb::Error naming the file and line.
