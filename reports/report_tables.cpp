@@ -168,7 +168,8 @@ Table SpeedTable(const Context& c) {
           hours.push_back(*r->WallSeconds() / 3600);
         }
         if (r->active_seconds && *r->active_seconds > 0) {
-          active_hours.push_back(*r->active_seconds / 3600);
+          // A partial timing.csv still gives a rate; only a complete one gives the time.
+          if (r->timing_complete) active_hours.push_back(*r->active_seconds / 3600);
           active_rate.push_back(r->active_steps / *r->active_seconds);
         }
       }
@@ -182,7 +183,9 @@ Table SpeedTable(const Context& c) {
             "was not running; one-second resolution; empty without end_time. Training time and "
             "training steps/s come from timing.csv: each session's span from its start to its "
             "last checkpoint, summed (updates and checkpoints included, evaluation and the gaps "
-            "between sessions not); empty without timing.csv.";
+            "between sessions not); the time only from runs whose timing.csv covers all of "
+            "training (from step 0 to its end), the rate from every run that has one; empty "
+            "without.";
   return t;
 }
 

@@ -208,7 +208,7 @@ void ReadTiming(const fs::path& path, RunRecord* run) {
   }
   double seconds = 0, t0 = 0, t_last = 0;
   std::int64_t steps = 0, s0 = 0, s_last = 0;
-  bool open = false;
+  bool open = false, from_zero = false, ended = false;
   auto close = [&] {
     if (open) seconds += t_last - t0, steps += s_last - s0;
     open = false;
@@ -222,6 +222,8 @@ void ReadTiming(const fs::path& path, RunRecord* run) {
     const auto step = static_cast<std::int64_t>(ParseCell(cells[1], where + ": column 'step'"));
     if (cells[2] == "start") {
       close();
+      if (number == 2) from_zero = step == 0;
+      ended = false;
       open = true;
       t0 = t_last = t;
       s0 = s_last = step;
@@ -230,6 +232,7 @@ void ReadTiming(const fs::path& path, RunRecord* run) {
       if (t < t_last || step < s_last) throw Error(where + ": time or step decreases within a session");
       t_last = t;
       s_last = step;
+      ended = cells[2] == "end";
     } else {
       throw Error(where + ": column 'event': expected start, checkpoint or end, got \"" + cells[2] + "\"");
     }
@@ -237,6 +240,7 @@ void ReadTiming(const fs::path& path, RunRecord* run) {
   close();
   run->active_seconds = seconds;
   run->active_steps = steps;
+  run->timing_complete = from_zero && ended;
 }
 
 }  // namespace

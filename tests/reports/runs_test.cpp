@@ -98,6 +98,13 @@ TEST(Runs, TimingSumsTheTrainingSessionsWithoutTheGap) {
   ASSERT_TRUE(runs[0].active_seconds.has_value());
   EXPECT_DOUBLE_EQ(*runs[0].active_seconds, 30.5 + 40.0);
   EXPECT_EQ(runs[0].active_steps, 3000);
+  EXPECT_TRUE(runs[0].timing_complete);
+  // Only the last session (a resume by a binary that predates timing.csv): a rate, not a time.
+  WriteFileAtomic(run / "timing.csv", "unix_time_s,step,event\n900.0,1000,start\n940.0,3000,end\n");
+  EXPECT_FALSE(LoadRuns(d.path(), SceneOutline{})[0].timing_complete);
+  // Killed and not resumed: no end.
+  WriteFileAtomic(run / "timing.csv", "unix_time_s,step,event\n100.0,0,start\n110.0,500,checkpoint\n");
+  EXPECT_FALSE(LoadRuns(d.path(), SceneOutline{})[0].timing_complete);
   WriteFileAtomic(run / "timing.csv", "unix_time_s,step,event\n100.0,0,begin\n");
   EXPECT_NE(ErrorOf(d.path()).find("timing.csv:2: column 'event'"), std::string::npos);
   WriteFileAtomic(run / "timing.csv", "unix_time_s,step,event\n100.0,10,checkpoint\n");

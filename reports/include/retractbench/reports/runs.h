@@ -85,6 +85,9 @@ struct RunRecord {
   // and its last checkpoint (or end), summed over sessions; no gaps between a kill and a resume.
   std::optional<double> active_seconds;
   std::int64_t active_steps = 0;
+  // timing.csv covers the whole training: its first session starts at step 0 and it ends with
+  // "end" (a run resumed by a binary older than timing.csv has only its later sessions).
+  bool timing_complete = false;
 
   std::int64_t max_episode_steps = 2500;  // from the scene: the longest an episode can run
   // The paper's normalised cumulative reward: raw extrinsic return / max_episode_steps, in
