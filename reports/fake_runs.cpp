@@ -110,7 +110,7 @@ std::string Montage() {
 
 // A coarse field on the y = 0 slice: with the gripper open every policy heads for q; closed,
 // GAIL heads for p_T everywhere and PPO only below z = 40 mm, above which it heads back down
-// (the pattern docs/RESULTS.md reports for the paper run).
+// (the pattern `policy-field` shows for the paper run's PPO on Bullet).
 std::string FakePolicyField(bool gail) {
   const double q[2] = {15, 26}, target[2] = {-20, 65};
   std::ostringstream csv;

@@ -130,7 +130,7 @@ std::vector<EpisodeRecord> ReadEpisodes(const fs::path& path, std::int64_t max_l
     r.extrinsic = ParseCell(cells[c_extrinsic], where + ": column 'reward_extrinsic'");
     if (r.length < 1 || r.length > max_length) {
       throw Error(where + ": column 'length': expected an integer in [1, " + std::to_string(max_length) +
-                  "] (the scene's task.max_steps)");
+                  "] (the longest episode: the scene's task.max_steps, or the report's --episode-steps)");
     }
     if (!rows.empty() && r.step < rows.back().step) {
       throw Error(where + ": column 'step': decreases (rows must be in training order)");
