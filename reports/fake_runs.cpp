@@ -182,7 +182,7 @@ void WriteRun(const fs::path& dir, const std::string& backend, size_t backend_in
   const json manifest = {
       {"command", "train"}, {"task", "retraction"}, {"algo", algo}, {"backend", backend},
       {"seed", seed}, {"steps", o.steps}, {"git_commit", "0000000fake"},
-      {"libraries", {{"fake", "1"}}}, {"machine", {{"cores", 2}}},
+      {"libraries", {{"fake", "1"}}}, {"machine", {{"cpu", "Fake CPU"}, {"cores", 2}}},
       {"start_time", Iso(start)},
       // An hour longer than training: the gap between the two sessions of timing.csv below.
       {"end_time", Iso(start + static_cast<std::int64_t>(o.steps / rate) + 3600)}, {"finished", true}};

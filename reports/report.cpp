@@ -200,9 +200,12 @@ ReportSummary WriteReport(const fs::path& runs_dir, const fs::path& out_dir,
   }
 
   const Table efficiency = SampleEfficiencyTable(c, curves), ate = AteTable(c),
-              transfer = TransferTable(c), speed = SpeedTable(c), runs_table = RunsTable(c),
+              transfer = TransferTable(c), speed = SpeedTable(c), suite_time = SuiteTimeTable(c),
+              runs_table = RunsTable(c),
               field_table = PolicyFieldTable(c), grasp = GraspTable(c), training = TrainingTable(c);
-  for (const Table* t : {&ate, &grasp, &efficiency, &training, &transfer, &speed, &runs_table}) WriteTable(*t, tables);
+  for (const Table* t : {&ate, &grasp, &efficiency, &training, &transfer, &speed, &suite_time, &runs_table}) {
+    WriteTable(*t, tables);
+  }
   if (!field_table.rows.empty()) WriteTable(field_table, tables);
 
   // index.html. No absolute paths in it: the same runs give the same page wherever they are.
@@ -220,7 +223,8 @@ ReportSummary WriteReport(const fs::path& runs_dir, const fs::path& out_dir,
   sections.push_back({"Learning curves", lc + TableHtml(efficiency, "tables/") + TableHtml(training, "tables/")});
   sections.push_back({"Tumour exposure", hm + TableHtml(ate, "tables/") + TableHtml(grasp, "tables/")});
   sections.push_back({"Backend comparison",
-                      TableHtml(transfer, "tables/") + TableHtml(speed, "tables/")});
+                      TableHtml(transfer, "tables/") + TableHtml(speed, "tables/") +
+                          TableHtml(suite_time, "tables/")});
   if (!fields.empty()) {
     std::string pf;
     for (const Figure& f : fields) pf += FigureHtml(f, "figures/");

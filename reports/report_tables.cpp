@@ -189,6 +189,51 @@ Table SpeedTable(const Context& c) {
   return t;
 }
 
+Table SuiteTimeTable(const Context& c) {
+  Table t;
+  t.name = "suite_time";
+  t.caption = "The whole suite on its machine: from the first job's start to the last job's end";
+  t.columns = {"Runs", "Finished", "Total steps", "Machine", "First start (UTC)", "Last end (UTC)",
+               "Span (h)", "Steps/s over the span", "Job wall time, summed (h)"};
+  std::int64_t steps = 0, finished = 0;
+  std::set<std::string> machines;
+  const RunRecord *first = nullptr, *last = nullptr;
+  bool all_ended = true;
+  double job_seconds = 0;
+  // LoadRun has checked every time, so no message here can name a bad one.
+  auto utc = [](const std::string& time) { return ParseUtcTime(time, "manifest"); };
+  for (const RunRecord& r : c.runs) {
+    steps += r.steps;
+    finished += r.finished;
+    machines.insert(r.machine.empty() ? "unknown" : r.machine);
+    if (!first || utc(r.start_time) < utc(first->start_time)) first = &r;
+    if (const auto wall = r.WallSeconds()) {
+      job_seconds += *wall;
+      if (!last || utc(r.end_time) > utc(last->end_time)) last = &r;
+    } else {
+      all_ended = false;
+    }
+  }
+  std::string end, span, rate, summed;
+  if (first && last && all_ended) {
+    const double s = utc(last->end_time) - utc(first->start_time);
+    end = last->end_time;
+    span = FormatFixed(s / 3600, 2);
+    if (s > 0) rate = FormatFixed(static_cast<double>(steps) / s, 0);
+    summed = FormatFixed(job_seconds / 3600, 2);
+  }
+  t.rows.push_back({std::to_string(c.runs.size()), std::to_string(finished), std::to_string(steps),
+                    machines.size() == 1 ? *machines.begin()
+                                         : "mixed (" + std::to_string(machines.size()) + " machines)",
+                    first ? first->start_time : "", end, span, rate, summed});
+  t.notes = "From the manifests' start_time and end_time. The span counts everything between the "
+            "first start and the last end: evaluations, the time workers waited for a job, and "
+            "any time the suite was not running (a kill before a resume). Steps/s over the span "
+            "is the suite's throughput with all its workers; the summed job wall time over the "
+            "span is how many jobs ran at once on average. Empty while a run has no end_time.";
+  return t;
+}
+
 // Wall-clock speed is left to the speed table: everything else in the report is a function of
 // the run files, so a killed-and-resumed suite reports the same as an uninterrupted one.
 Table RunsTable(const Context& c) {

@@ -35,6 +35,7 @@ Table AteTable(const Context& c);
 Table SampleEfficiencyTable(const Context& c, const Curves& curves);
 Table TransferTable(const Context& c);
 Table SpeedTable(const Context& c);
+Table SuiteTimeTable(const Context& c);  // one row: the whole suite's span and throughput
 Table RunsTable(const Context& c);
 Table TrainingTable(const Context& c);  // one row per run: training successes, discriminator
 Table GraspTable(const Context& c);

@@ -414,6 +414,13 @@ RunRecord LoadRun(const fs::path& dir, const SceneOutline& outline) {
   // Times are checked now so a bad one is reported as bad input, not later mid-report.
   ParseUtcTime(run.start_time, manifest_path.string() + ": key 'start_time'");
   if (!run.end_time.empty()) ParseUtcTime(run.end_time, manifest_path.string() + ": key 'end_time'");
+  if (manifest.contains("machine")) {
+    const JsonReader machine(m.Get("machine"), manifest_path.string() + ": key 'machine'");
+    // Both keys are optional: MachineDescription() leaves out what the machine does not report.
+    const json& mj = m.Get("machine");
+    run.machine = mj.contains("cpu") ? machine.String("cpu") : "unknown CPU";
+    if (mj.contains("cores")) run.machine += ", " + std::to_string(machine.Integer("cores", 1)) + " cores";
+  }
 
   const YamlMap config = YamlMap::LoadFile(dir / "config.yaml");
   run.extrinsic_strength =

@@ -39,7 +39,8 @@ TEST(Report, WritesEveryFigureTableAndThePage) {
   EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
   const fs::path out = d.path() / "report";
   std::vector<std::string> expected = {"index.html"};
-  for (const char* t : {"ate", "grasp", "sample_efficiency", "training", "transfer", "speed", "runs", "policy_fields"}) {
+  for (const char* t : {"ate", "grasp", "sample_efficiency", "training", "transfer", "speed", "suite_time", "runs",
+                        "policy_fields"}) {
     for (const char* ext : {".md", ".tex", ".csv"}) expected.push_back(std::string("tables/") + t + ext);
   }
   std::vector<std::string> figures = {"learning_curves", "exposure_heatmap-bullet",
@@ -110,6 +111,21 @@ TEST(Report, WritesEveryFigureTableAndThePage) {
     EXPECT_NEAR(std::stod(row[4]) - std::stod(row[6]), 1.0, 0.011) << row[0] << " " << row[1];
     EXPECT_GT(std::stod(row[7]), std::stod(row[5]));
   }
+  // The whole suite: fake runs start a day apart (seed + 3 x backend), and each job's wall time is
+  // its training (200k steps at about 1400 or 800 steps/s) plus the hour between its sessions.
+  const Table suite = ParseCsv(ReadFile(out / "tables/suite_time.csv"), "suite_time.csv");
+  ASSERT_EQ(suite.rows.size(), 1u);
+  const auto& st = suite.rows[0];
+  EXPECT_EQ(st[0], "8");
+  EXPECT_EQ(st[1], "8");
+  EXPECT_EQ(st[2], "1600000");
+  EXPECT_EQ(st[3], "Fake CPU, 2 cores");
+  EXPECT_EQ(st[4], "2026-01-02T00:00:00Z");  // seed 1 on bullet
+  EXPECT_EQ(st[5].substr(0, 14), "2026-01-06T01:");  // seed 2 on simbody, ~250 s + 1 h after its start
+  const double span_h = std::stod(st[6]);
+  EXPECT_NEAR(span_h, 96 + 1 + 250.0 / 3600, 0.02);
+  EXPECT_NEAR(std::stod(st[7]), 1600000 / (span_h * 3600), 0.51);
+  EXPECT_NEAR(std::stod(st[8]), 8 + (4 * 200000 / 1400.0 + 4 * 200000 / 800.0) / 3600, 0.02);
   // The transfer matrix has both evaluation backends for every training backend.
   const Table transfer = ParseCsv(ReadFile(out / "tables/transfer.csv"), "transfer.csv");
   EXPECT_EQ(transfer.columns.size(), 4u);
@@ -169,6 +185,12 @@ TEST(Report, UnfinishedRunsAndMissingEvaluationsAreWarnings) {
   manifest.replace(manifest.find("\"finished\": true"), 16, "\"finished\": false");
   WriteFileAtomic(run / "manifest.json", manifest);
   fs::remove(run / "evaluation-bullet.json");
+  // A job still running has no end_time: the suite's span is unknown, not its last end so far.
+  const fs::path running = d.path() / "runs/simbody-gail-seed1/manifest.json";
+  manifest = ReadFile(running);
+  const size_t at = manifest.find("  \"end_time\"");
+  manifest.erase(at, manifest.find('\n', at) + 1 - at);
+  WriteFileAtomic(running, manifest);
   ReportOptions o = Options();
   o.gnuplot.render = false;
   const ReportSummary s = WriteReport(d.path() / "runs", d.path() / "report", o);
@@ -179,6 +201,10 @@ TEST(Report, UnfinishedRunsAndMissingEvaluationsAreWarnings) {
   EXPECT_EQ(ate.rows[0][2], "1");  // bullet ppo: one seed left with an evaluation
   EXPECT_NE(ReadFile(d.path() / "report/index.html").find("Warning: bullet-ppo-seed2"),
             std::string::npos);
+  const Table suite = ParseCsv(ReadFile(d.path() / "report/tables/suite_time.csv"), "suite_time.csv");
+  EXPECT_EQ(suite.rows[0][1], "7");  // finished
+  EXPECT_EQ(suite.rows[0][4], "2026-01-02T00:00:00Z");
+  for (int col : {5, 6, 7, 8}) EXPECT_EQ(suite.rows[0][col], "") << suite.columns[col];
 }
 
 // One Bullet PPO run of a suite with 600-step episodes (its manifest does not say so).

@@ -62,6 +62,7 @@ TEST(Runs, ReadsAFakeRun) {
   }
   ASSERT_TRUE(r.WallSeconds().has_value());
   EXPECT_GT(*r.WallSeconds(), 0);
+  EXPECT_EQ(r.machine, "Fake CPU, 2 cores");
 }
 
 TEST(Runs, SceneOutlineFromThePhantom) {
@@ -196,6 +197,11 @@ TEST(Runs, MissingColumnIsNamed) {
 TEST(Runs, ManifestKeysAreChecked) {
   TestDir d;
   const fs::path run = OneRun(d.path());
+  Replace(run / "manifest.json", "\"cores\": 2", "\"cores\": \"two\"");
+  EXPECT_NE(ErrorOf(d.path()).find("manifest.json: key 'machine': key 'cores'"), std::string::npos);
+  Replace(run / "manifest.json", "\"cores\": \"two\"", "\"cores\": 2");
+  Replace(run / "manifest.json", "\"cpu\": \"Fake CPU\"", "\"gpu\": \"none\"");  // no CPU named
+  EXPECT_EQ(LoadRuns(d.path(), SceneOutline{})[0].machine, "unknown CPU, 2 cores");
   Replace(run / "manifest.json", "\"seed\": 1", "\"seed\": \"one\"");
   EXPECT_NE(ErrorOf(d.path()).find("manifest.json: key 'seed'"), std::string::npos);
   Replace(run / "manifest.json", "{", "{{");

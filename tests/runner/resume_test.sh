@@ -27,9 +27,9 @@ for job in bullet-ppo-seed0 bullet-gail-seed0; do
     cmp "$work/whole/runs/$job/$f" "$work/killed/runs/$job/$f"
   done
 done
-# The reports agree too, but for the training-speed table: it is measured wall time.
-diff -r -x 'speed.*' -x index.html "$work/whole/report" "$work/killed/report"
-strip_speed() { python3 -c 'import re,sys; print(re.sub(r"<div class=\"table\" id=\"speed\">.*?</div>", "", open(sys.argv[1]).read(), flags=re.S))' "$1"; }
+# The reports agree too, but for the speed and suite-time tables: they are measured wall time.
+diff -r -x 'speed.*' -x 'suite_time.*' -x index.html "$work/whole/report" "$work/killed/report"
+strip_speed() { python3 -c 'import re,sys; print(re.sub(r"<div class=\"table\" id=\"(speed|suite_time)\">.*?</div>", "", open(sys.argv[1]).read(), flags=re.S))' "$1"; }
 diff <(strip_speed "$work/whole/report/index.html") <(strip_speed "$work/killed/report/index.html")
 # Each manifest records the suite's episode cap, so a report of the run folders alone (no
 # --episode-steps; the grid is the suite's) normalises and counts successes as the run's own report does.

@@ -82,6 +82,7 @@ struct RunRecord {
   std::string algo, backend;
   std::int64_t seed = 0, steps = 0;
   std::string start_time, end_time;  // ISO 8601 UTC as in the manifest; end empty if absent
+  std::string machine;  // the manifest's machine.cpu and .cores, e.g. "AMD EPYC, 2 cores"
   bool finished = false;
   double extrinsic_strength = 1;  // config.yaml reward_signals.extrinsic.strength
   std::vector<EpisodeRecord> episodes;
