@@ -202,8 +202,10 @@ ReportSummary WriteReport(const fs::path& runs_dir, const fs::path& out_dir,
   const Table efficiency = SampleEfficiencyTable(c, curves), ate = AteTable(c),
               transfer = TransferTable(c), speed = SpeedTable(c), suite_time = SuiteTimeTable(c),
               runs_table = RunsTable(c),
-              field_table = PolicyFieldTable(c), grasp = GraspTable(c), training = TrainingTable(c);
-  for (const Table* t : {&ate, &grasp, &efficiency, &training, &transfer, &speed, &suite_time, &runs_table}) {
+              field_table = PolicyFieldTable(c), grasp = GraspTable(c), training = TrainingTable(c),
+              evaluations = EvaluationsTable(c);
+  for (const Table* t : {&ate, &grasp, &evaluations, &efficiency, &training, &transfer, &speed, &suite_time,
+                         &runs_table}) {
     WriteTable(*t, tables);
   }
   if (!field_table.rows.empty()) WriteTable(field_table, tables);
@@ -221,7 +223,8 @@ ReportSummary WriteReport(const fs::path& runs_dir, const fs::path& out_dir,
   for (const Figure& f : curve_figures) lc += FigureHtml(f, "figures/");
   for (const Figure& f : heatmaps) hm += FigureHtml(f, "figures/");
   sections.push_back({"Learning curves", lc + TableHtml(efficiency, "tables/") + TableHtml(training, "tables/")});
-  sections.push_back({"Tumour exposure", hm + TableHtml(ate, "tables/") + TableHtml(grasp, "tables/")});
+  sections.push_back({"Tumour exposure", hm + TableHtml(ate, "tables/") + TableHtml(grasp, "tables/") +
+                                                TableHtml(evaluations, "tables/")});
   sections.push_back({"Backend comparison",
                       TableHtml(transfer, "tables/") + TableHtml(speed, "tables/") +
                           TableHtml(suite_time, "tables/")});

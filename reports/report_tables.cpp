@@ -344,6 +344,39 @@ Table GraspTable(const Context& c) {
   return t;
 }
 
+Table EvaluationsTable(const Context& c) {
+  Table t;
+  t.name = "evaluations";
+  t.caption = "Every evaluation of every run: the seeds behind the ATE and transfer tables";
+  t.notes = "One row per run and evaluation backend (evaluation-BACKEND.json). ATE: mean TE over "
+            "the grid, an unsuccessful start counting 0. TE of successes: their mean TE. Grasp "
+            "to tumour: mean horizontal distance from the first grasp to the tumour centre over "
+            "the starts that grasped.";
+  t.columns = {"Run", "Evaluated on", "Starts", "ATE", "Successes", "TE of successes", "Tear rate",
+               "Grasp rate", "Grasp to tumour (mm)"};
+  for (const RunRecord& r : c.runs) {
+    for (const auto& [backend, e] : r.evaluations) {
+      std::vector<double> counted, success_te, grasp;
+      int successes = 0, tears = 0;
+      for (const StartRecord& s : e.per_start) {
+        counted.push_back(s.CountedExposure());
+        if (s.success) {
+          ++successes;
+          if (s.exposure) success_te.push_back(*s.exposure);
+        }
+        tears += s.tear;
+        if (s.grasp_to_tumour_mm) grasp.push_back(*s.grasp_to_tumour_mm);
+      }
+      const double n = static_cast<double>(e.per_start.size());
+      t.rows.push_back({r.name, backend, std::to_string(e.per_start.size()), FormatFixed(Mean(counted), 3),
+                        std::to_string(successes), FormatFixed(Mean(success_te), 3),
+                        FormatFixed(tears / n, 3), FormatFixed(grasp.size() / n, 3),
+                        FormatFixed(Mean(grasp), 1)});
+    }
+  }
+  return t;
+}
+
 Table PolicyFieldTable(const Context& c) {
   Table t;
   t.name = "policy_fields";

@@ -39,6 +39,7 @@ Table SuiteTimeTable(const Context& c);  // one row: the whole suite's span and 
 Table RunsTable(const Context& c);
 Table TrainingTable(const Context& c);  // one row per run: training successes, discriminator
 Table GraspTable(const Context& c);
+Table EvaluationsTable(const Context& c);  // one row per run and evaluation backend
 Table PolicyFieldTable(const Context& c);  // empty rows when no run has policy_field.csv
 
 }  // namespace rb

@@ -1,7 +1,9 @@
 #include "retractbench/reports/report.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdlib>
 
 #include "retractbench/common/atomic_file.h"
@@ -39,8 +41,8 @@ TEST(Report, WritesEveryFigureTableAndThePage) {
   EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
   const fs::path out = d.path() / "report";
   std::vector<std::string> expected = {"index.html"};
-  for (const char* t : {"ate", "grasp", "sample_efficiency", "training", "transfer", "speed", "suite_time", "runs",
-                        "policy_fields"}) {
+  for (const char* t : {"ate", "grasp", "evaluations", "sample_efficiency", "training", "transfer", "speed",
+                        "suite_time", "runs", "policy_fields"}) {
     for (const char* ext : {".md", ".tex", ".csv"}) expected.push_back(std::string("tables/") + t + ext);
   }
   std::vector<std::string> figures = {"learning_curves", "exposure_heatmap-bullet",
@@ -110,6 +112,16 @@ TEST(Report, WritesEveryFigureTableAndThePage) {
   for (const auto& row : speed.rows) {
     EXPECT_NEAR(std::stod(row[4]) - std::stod(row[6]), 1.0, 0.011) << row[0] << " " << row[1];
     EXPECT_GT(std::stod(row[7]), std::stod(row[5]));
+  }
+  // One row per run and evaluation backend, agreeing with what each evaluation JSON says of itself.
+  const Table evals = ParseCsv(ReadFile(out / "tables/evaluations.csv"), "evaluations.csv");
+  ASSERT_EQ(evals.rows.size(), 16u);  // 8 runs x 2 backends
+  for (const auto& row : evals.rows) {
+    const auto j = nlohmann::json::parse(ReadFile(d.path() / "runs" / row[0] / ("evaluation-" + row[1] + ".json")));
+    EXPECT_EQ(row[2], "49");
+    EXPECT_NEAR(std::stod(row[3]), j.at("ate").get<double>(), 5e-4) << row[0];
+    EXPECT_EQ(std::stoi(row[4]), std::lround(j.at("success_rate").get<double>() * 49)) << row[0];
+    EXPECT_NEAR(std::stod(row[6]), j.at("tear_rate").get<double>(), 5e-4) << row[0];
   }
   // The whole suite: fake runs start a day apart (seed + 3 x backend), and each job's wall time is
   // its training (200k steps at about 1400 or 800 steps/s) plus the hour between its sessions.
