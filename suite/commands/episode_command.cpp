@@ -60,7 +60,9 @@ void AddEpisodeCommand(CLI::App& app) {
   cmd->add_option("--start", opt->start, "Start tip position x,y,z in mm")->capture_default_str();
   cmd->add_option("--scene", opt->scene, "Scene YAML (default data/scenes/phantom-v1.yaml)");
   cmd->add_option("--parameters", opt->params, "Backend parameter YAML (default data/calibration/B.yaml)");
-  cmd->add_option("--seed", opt->seed, "Seed of the random policy")->capture_default_str();
+  cmd->add_option("--seed", opt->seed,
+                  "Seed of a stochastic policy (random, or a trained one without --greedy)")
+      ->capture_default_str();
   cmd->add_option("--render", opt->render,
                   "Write the camera image at the end (ROI and tumour mask outlined) to FILE.png");
   cmd->add_option("--trace", opt->trace,
