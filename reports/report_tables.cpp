@@ -234,8 +234,8 @@ Table SuiteTimeTable(const Context& c) {
   return t;
 }
 
-// Wall-clock speed is left to the speed table: everything else in the report is a function of
-// the run files, so a killed-and-resumed suite reports the same as an uninterrupted one.
+// Wall-clock time is left to the speed and suite_time tables: everything else in the report is a
+// function of the run files, so a killed-and-resumed suite reports the same as an uninterrupted one.
 Table RunsTable(const Context& c) {
   Table t;
   t.name = "runs";
