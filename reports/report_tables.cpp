@@ -226,8 +226,10 @@ Table SuiteTimeTable(const Context& c) {
                     machines.size() == 1 ? *machines.begin()
                                          : "mixed (" + std::to_string(machines.size()) + " machines)",
                     first ? first->start_time : "", end, span, rate, summed});
-  t.notes = "From the manifests' start_time and end_time. The span counts everything between the "
-            "first start and the last end: evaluations, the time workers waited for a job, and "
+  t.notes = "From the manifests: total steps is the sum of their steps (planned steps, for an "
+            "unfinished run); the times are start_time and end_time. The span counts everything "
+            "between the first start and the last end: evaluations, the time workers waited for a "
+            "job, and "
             "any time the suite was not running (a kill before a resume). Steps/s over the span "
             "is the suite's throughput with all its workers; the summed job wall time over the "
             "span is how many jobs ran at once on average. Empty while a run has no end_time.";
