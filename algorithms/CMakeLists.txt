@@ -1,5 +1,5 @@
 # rb_algorithms: PPO and GAIL with ML-Agents semantics, Eigen networks, validation tasks.
-# Knows nothing of tissue (DESIGN.md "Algorithms").
+# Knows nothing of tissue (docs/ARCHITECTURE.md).
 add_library(rb_algorithms
   rng.cpp
   networks.cpp

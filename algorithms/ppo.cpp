@@ -1,7 +1,7 @@
 // PPO with ML-Agents' TF-era semantics, top to bottom: acting, trajectory processing (values,
 // reward signals, GAE), and the update (clipped surrogate + 0.5 clipped value loss - beta
-// entropy, one discriminator step per minibatch, optional BC). Citations refer to
-// reference/algorithms.md.
+// entropy, one discriminator step per minibatch, optional BC). Section numbers (§) refer to
+// docs/algorithms.md.
 #include "retractbench/algorithms/ppo.h"
 
 #include <algorithm>

@@ -197,7 +197,7 @@ TrainResult Train(const TrainOptions& options, Environment& env, const Demonstra
     ++episode_length;
     const bool episode_end = sr.terminal || sr.truncated;
 
-    // Cut the trajectory at time_horizon or at the episode's end (§1.2).
+    // Cut the trajectory at time_horizon or at the episode's end (docs/algorithms.md §1.2).
     if (episode_end || traj.size() >= horizon) {
       traj.next_observation = sr.observation;
       traj.terminal = sr.terminal;

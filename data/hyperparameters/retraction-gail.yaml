@@ -1,6 +1,6 @@
 # GAIL on the retraction task: ML-Agents' PPO trainer with an extrinsic and a GAIL reward
 # signal, the paper's mix 0.2 extrinsic + 0.8 GAIL (Sec. III-B), 35 demonstrations. Everything
-# else is ML-Agents' default (reference/algorithms.md §1.1, §2.1).
+# else is ML-Agents' default (docs/algorithms.md §1.1, §2.1).
 batch_size: 1024
 buffer_size: 10240
 learning_rate: 3.0e-4

@@ -1,5 +1,5 @@
 # PPO on the retraction task, as the paper trained it with Unity ML-Agents' PPO trainer: the
-# ML-Agents defaults (reference/algorithms.md §1.1) with the paper's 4M steps. The paper does not
+# ML-Agents defaults (docs/algorithms.md §1.1) with the paper's 4M steps. The paper does not
 # publish its trainer configuration; every value here is ML-Agents' default unless noted.
 batch_size: 1024
 buffer_size: 10240

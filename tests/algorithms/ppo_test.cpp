@@ -61,7 +61,7 @@ TrainOptions Small() {
 TEST(PpoTrainer, UpdatesWhenTheBufferHoldsMoreThanBufferSize) {
   PpoTrainer t(Small(), 4, {2}, nullptr);
   t.ProcessTrajectory(MakeTrajectory(16, false));
-  EXPECT_FALSE(t.ReadyToUpdate());  // strictly greater (§1.2)
+  EXPECT_FALSE(t.ReadyToUpdate());  // strictly greater (docs/algorithms.md §1.2)
   t.ProcessTrajectory(MakeTrajectory(1, true));
   EXPECT_TRUE(t.ReadyToUpdate());
   EXPECT_EQ(t.step(), 17);

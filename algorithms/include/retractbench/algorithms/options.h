@@ -1,6 +1,6 @@
 #pragma once
 // Hyperparameters, with ML-Agents' names (flat, as the 0.x trainer_config.yaml) and ML-Agents'
-// TF-era defaults (release_7 settings.py; reference/algorithms.md §1.1, §2.1). Options beyond
+// TF-era defaults (release_7 settings.py; docs/algorithms.md §1.1, §2.1). Options beyond
 // ML-Agents (the CleanRL variants, checkpointing) are named and default to ML-Agents behaviour.
 #include <cstdint>
 #include <filesystem>

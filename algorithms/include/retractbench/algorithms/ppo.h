@@ -1,6 +1,6 @@
 #pragma once
-// PPO with reward signals, as ML-Agents' TF PPO trainer (release_7; reference/algorithms.md §1,
-// §2, §6). The trainer does not step environments: the training loop (train.h) feeds it
+// PPO with reward signals, as ML-Agents' TF PPO trainer (release_7; docs/algorithms.md §1,
+// §2). The trainer does not step environments: the training loop (train.h) feeds it
 // trajectory chunks and asks for updates, as ML-Agents' AgentProcessor feeds its trainer.
 #include <cstdint>
 #include <memory>
