@@ -21,7 +21,8 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 # Bullet through pkg-config, not find_package(Bullet CONFIG): Debian's config file has relative
-# include paths and names a library Debian does not ship (reference/physics.md §1.1). We use the
+# include paths (bulletphysics/bullet3 issue #4624) and names BulletInverseDynamics, which
+# libbullet-dev does not ship (it is in libbullet-extras-dev). We use the
 # float64 build; every translation unit that includes Bullet gets BT_USE_DOUBLE_PRECISION from it.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 

@@ -2,7 +2,7 @@
 #
 # Link order matters: OSMesa exports the gl* entry points and must be the only GL library. Never
 # link OpenGL::GL / libGL here (GLVND's libGL would win symbol resolution and draw nothing;
-# reference/physics.md §4.2), and only OpenCV's core, imgproc and imgcodecs (highgui drags in
+# docs/exposure.md, Pitfalls), and only OpenCV's core, imgproc and imgcodecs (highgui drags in
 # libGL through Qt). Debian ships no OpenCVConfig.cmake with just those -dev packages, so the
 # headers and libraries are found directly.
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)

@@ -1,7 +1,7 @@
 #include "retractbench/render/renderer.h"
 
 // OSMesa exports the core GL entry points itself, so no loader is needed; never link libGL
-// before it (GLVND's libGL would resolve gl* with no current context: reference/physics.md §4.2).
+// before it (GLVND's libGL would resolve gl* with no current context: docs/exposure.md, Pitfalls).
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/osmesa.h>
 #include <GL/gl.h>
@@ -312,7 +312,7 @@ struct Renderer::Impl {
     MakeCurrent(scene.camera.width, scene.camera.height);
     if (!glGetString(GL_VERSION)) {
       throw Error("renderer: no GL context after OSMesaMakeCurrent (is libGL linked before "
-                  "libOSMesa? see reference/physics.md §4.2)");
+                  "libOSMesa? see docs/exposure.md, Pitfalls)");
     }
     const GLuint vs = Compile(GL_VERTEX_SHADER, kVertexShader);
     const GLuint fs = Compile(GL_FRAGMENT_SHADER, kFragmentShader);

@@ -14,7 +14,7 @@ add_library(rb_suite
   policy_field.cpp
 )
 target_include_directories(rb_suite PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# Never link OpenGL::GL here: GL calls would go to GLVND and draw nothing (physics.md §4).
+# Never link OpenGL::GL here: GL calls would go to GLVND and draw nothing (docs/exposure.md).
 target_link_libraries(rb_suite PUBLIC rb_backends rb_render rb_algorithms rb_common
                                nlohmann_json::nlohmann_json)
 

@@ -19,7 +19,8 @@ namespace rb {
 std::vector<ParameterSpec> BulletParameterSpecs() {
   return {
       // Hand-set defaults: a soft silicone of E = 70 kPa, nu = 0.47, t = 3 mm (Ecoflex 00-30-like,
-      // reference/physics.md 5): E t = 210 N/m, D = E t^3 / (12 (1 - nu^2)) = 2.0e-4 N*m.
+      // unverified datasheet values; docs/calibration.md): E t = 210 N/m,
+      // D = E t^3 / (12 (1 - nu^2)) = 2.0e-4 N*m.
       {"stretch_stiffness", "N/m", 1, 5000, 210, true, false,
        "XPBD spring constant of an interior structural link (membrane stiffness ~ E*t); border "
        "links get half"},
@@ -289,7 +290,7 @@ class BulletTissue final : public TissueBackend {
     wi.air_density = 0;
     wi.water_density = 0;
     wi.m_sparsesdf.Initialize();
-    // The defaults (0.25 m voxels) let a millimetre flap sink through the kidney (physics.md §1.7).
+    // Bullet's default voxels (0.25 m, set by Initialize) let the flap sink through the kidney.
     wi.m_sparsesdf.setDefaultVoxelsz(params_.Get("sdf_voxel_mm") * 1e-3);
     wi.m_sparsesdf.Reset();
 

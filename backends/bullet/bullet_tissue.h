@@ -2,7 +2,7 @@
 // The Bullet backend: a btSoftBody cloth built from the shared FlapLattice in a classic
 // btSoftRigidDynamicsWorld, with the kidney (scaled btMultiSphereShape) and the tumour
 // (btSphereShape) as static rigid colliders. Pinned and grasped nodes have zero inverse mass and
-// are driven kinematically through their velocity (reference/physics.md §1.5).
+// are driven kinematically through their velocity (docs/backends.md).
 #include <memory>
 
 #include "retractbench/backends/tissue.h"

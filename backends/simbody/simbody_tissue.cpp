@@ -14,10 +14,11 @@ namespace rb {
 
 std::vector<ParameterSpec> SimbodyParameterSpecs() {
   // Hand-set defaults: a soft silicone of E = 70 kPa, nu = 0.47, t = 3 mm (Ecoflex 00-30-like,
-  // reference/physics.md 5). A square lattice with diagonals has an in-plane stiffness of about
-  // the structural spring constant, independent of spacing, so k ~ E*t = 210 N/m; bending
-  // D = E t^3 / (12 (1 - nu^2)) = 2.0e-4 N*m. Stiffer sheets need more substeps (the constructor
-  // says how many); data/calibration/simbody.yaml holds the values fitted to the phantom.
+  // unverified datasheet values; docs/calibration.md). A square lattice with diagonals has an
+  // in-plane stiffness of about the structural spring constant, independent of spacing, so
+  // k ~ E*t = 210 N/m; bending D = E t^3 / (12 (1 - nu^2)) = 2.0e-4 N*m. Stiffer sheets need
+  // more substeps (the constructor says how many); data/calibration/simbody.yaml holds the
+  // values fitted to the phantom.
   return {
       {"stretch_stiffness", "N/m", 1, 5000, 210, true, false,
        "spring constant of an interior structural link (membrane stiffness ~ E*t); border links "

@@ -2,7 +2,7 @@
 // The Simbody backend: the shared FlapLattice as point masses, one MobilizedBody::Translation per
 // free node directly on Ground (Simbody's fast lone-particle path), the attachment-edge nodes as
 // Ground stations, and every spring, damper, gravity and the kidney/tumour penalty contact in one
-// Force::Custom (reference/physics.md §2: 2x faster than one force element per spring). The rest
+// Force::Custom (docs/backends.md: about 2x faster than one force element per spring). The rest
 // shape comes from LocalEnergyMinimizer followed by a short dynamic check. Grasped nodes are
 // driven kinematically: the custom force leaves them out and each environment step sets their
 // velocity so that they travel in a straight line to tip + offset (docs/backends.md).

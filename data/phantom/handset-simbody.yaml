@@ -1,6 +1,6 @@
 # Hand-set parameters of the simbody tissue backend: the start (and "before") of
 # `retractbench calibrate --backend simbody`. Physical values of a soft silicone from its datasheet
-# (E 70 kPa, nu 0.47, t 3 mm; reference/physics.md 5), not fitted to anything:
+# (E 70 kPa, nu 0.47, t 3 mm; unverified, see docs/calibration.md), not fitted to anything:
 # E t = 210 N/m, shear a third of it, D = E t^3 / (12 (1 - nu^2)) = 2.0e-4 N m. A sheet this
 # stiff needs 18 substeps of 1/240 s (the backend refuses fewer, saying how many).
 backend: simbody

@@ -167,7 +167,7 @@ TEST_P(Conformance, MaxStrainRisesWhenStretched) {
   EXPECT_DOUBLE_EQ(*std::max_element(per_node.begin(), per_node.end()), std::max(pulled, 0.0));
 }
 
-// DESIGN.md: no backend may blow up under extreme stretch (the task lets the grasp slip free past
+// No backend may blow up under extreme stretch (docs/task.md: the grasp slips free past
 // a strain limit, but the physics must stay bounded until then and beyond).
 TEST_P(Conformance, ExtremeStretchStaysFinite) {
   auto t = Make();

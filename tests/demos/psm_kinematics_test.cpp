@@ -38,7 +38,8 @@ TEST(PsmKinematicsTest, RollAloneDoesNotMoveTheTip) {
   EXPECT_LT((Tip({0.2, -0.1, 0.1, 1.0, 0, 0}) - Tip({0.2, -0.1, 0.1, 0, 0, 0})).norm(), 1e-12);
 }
 
-// The golden vector of reference/simulators.md §9 (a throw-away probe there; mm agreement).
+// A golden vector from a separate, throw-away implementation of the same DH table (not kept
+// in the repository); agreement to 0.1 mm.
 TEST(PsmKinematicsTest, MatchesTheReferenceProbe) {
   EXPECT_LT((Tip({0.2, -0.1, 0.12, 0, 0, 0}) - Eigen::Vector3d(0.0224, 0.0113, -0.1107)).norm(), 1e-4);
 }

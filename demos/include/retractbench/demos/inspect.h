@@ -22,7 +22,7 @@ struct DemoStats {
 };
 
 DemoStats InspectDemos(const DemoSet& demos, const Scene& scene);
-// DESIGN.md's `demos inspect` fields: episodes, steps, success_rate, distinct_episodes,
+// The `demos inspect` fields of docs/formats.md: episodes, steps, success_rate, distinct_episodes,
 // grasp_to_tumour_mm {mean, max}, length {mean, min, max}; plus grasped_episodes, source.
 nlohmann::json ToJson(const DemoStats& stats);
 

@@ -1,9 +1,9 @@
 #pragma once
 // Import of Unity ML-Agents demonstration files (.demo, Demonstration Recorder; the release-7
-// era layout of reference/algorithms.md §2.8): a varint-length-prefixed DemonstrationMetaProto
-// at offset 0 (padded to 33 bytes), a BrainParametersProto at offset 33, then
-// AgentInfoActionPairProto records to the end of the file. Read with a small wire-format
-// reader (no generated code), so the tests can encode with libprotobuf independently.
+// era layout, docs/formats.md "demos import mlagents"): a varint-length-prefixed
+// DemonstrationMetaProto at offset 0 (padded to 33 bytes), a BrainParametersProto at offset
+// 33, then AgentInfoActionPairProto records to the end of the file. Read with a small
+// wire-format reader (no generated code), so the tests can encode with libprotobuf independently.
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>

@@ -1,6 +1,8 @@
 #pragma once
 // Forward kinematics of the da Vinci Research Kit PSM with the large needle driver: the
-// modified (Craig) DH table of the dVRK's kinematic files (reference/simulators.md §9), per link
+// modified (Craig) DH table of the dVRK's kinematic files (jhu-dvrk/sawIntuitiveResearchKit:
+// share/kinematic/psm.json for joints 1-3, share/tool/LARGE_NEEDLE_DRIVER_400006.json for
+// joints 4-6; SurRoL's surrol/robots/psm.py has the same values), per link
 // T = Rx(alpha) Tx(a) Rz(theta) Tz(d), theta = q + offset for revolute and d = q + offset for
 // prismatic joints, then the tooltip's rotation-only offset. The frame is the PSM's base at the
 // remote centre of motion; metres and radians.

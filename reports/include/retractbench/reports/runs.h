@@ -1,5 +1,5 @@
 #pragma once
-// Reading the run folders the suite writes (DESIGN.md "Suite and reports"): one folder per
+// Reading the run folders the suite writes (docs/suite.md "Jobs and run folders"): one folder per
 // training job with manifest.json, config.yaml, episodes.csv, updates.csv and one
 // evaluation-<backend>.json per evaluation backend. Every reader checks what it uses and throws
 // rb::Error naming the file and the line or key.

@@ -47,7 +47,7 @@ class EpisodeTrace {
   int rows_ = 0;
 };
 
-// Field names and units as DESIGN.md's `episode` JSON (lengths in mm).
+// Field names and units as the `episode --json` object of docs/formats.md (lengths in mm).
 nlohmann::json ToJson(const EpisodeResult& r);
 
 }  // namespace rb

@@ -1,7 +1,7 @@
 #pragma once
 // Evaluation of a policy over the scene's start grid (the paper's 49 starts, Sec. IV-A): one
 // episode per start, recording success, tumour exposure, grasp point, steps and tear. ATE is the
-// mean exposure over the starts, unsuccessful episodes counting 0 (DESIGN.md).
+// mean exposure over the starts, unsuccessful episodes counting 0 (docs/exposure.md).
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
