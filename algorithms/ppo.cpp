@@ -34,6 +34,22 @@ void Shuffle(std::vector<int>& v, Rng& rng) {
   for (size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[rng.UniformInt(i)]);
 }
 
+// Demonstration steps as columns: raw observations, branch actions and done flags.
+void DemoMatrices(const Demonstrations& d, int obs_size, int branches, MatrixXd& obs,
+                  ActionMatrix& actions, VectorXd& done) {
+  const auto n = static_cast<Eigen::Index>(d.num_steps());
+  obs.resize(obs_size, n);
+  actions.resize(branches, n);
+  done.resize(n);
+  Eigen::Index j = 0;
+  for (const DemoEpisode& e : d.episodes)
+    for (size_t t = 0; t < e.observations.size(); ++t, ++j) {
+      obs.col(j) = Eigen::Map<const VectorXd>(e.observations[t].data(), obs_size);
+      for (int b = 0; b < branches; ++b) actions(b, j) = e.actions[t][b];
+      done(j) = e.done[t];
+    }
+}
+
 void NormalizeAdvantages(VectorXd& a, double eps) {
   const double mean = a.mean();
   const double std = std::sqrt((a.array() - mean).square().mean());  // population, as np.std
@@ -110,19 +126,9 @@ PpoTrainer::PpoTrainer(const TrainOptions& options, int observation_size,
     discriminator_ =
         std::make_unique<Discriminator>(options_.gail, obs_size_, dist_.branch_sizes(), rng_);
 
-  if (need_demos) {
-    const auto n = static_cast<Eigen::Index>(demos_->num_steps());
-    expert_obs_.resize(obs_size_, n);
-    expert_actions_.resize(dist_.num_branches(), n);
-    expert_done_.resize(n);
-    Eigen::Index j = 0;
-    for (const DemoEpisode& e : demos_->episodes)
-      for (size_t t = 0; t < e.observations.size(); ++t, ++j) {
-        expert_obs_.col(j) = Eigen::Map<const VectorXd>(e.observations[t].data(), obs_size_);
-        for (int b = 0; b < dist_.num_branches(); ++b) expert_actions_(b, j) = e.actions[t][b];
-        expert_done_(j) = e.done[t];
-      }
-  }
+  if (need_demos)
+    DemoMatrices(*demos_, obs_size_, dist_.num_branches(), expert_obs_, expert_actions_,
+                 expert_done_);
 }
 
 MatrixXd PpoTrainer::Normalized(const MatrixXd& obs) const {
@@ -356,29 +362,61 @@ void PpoTrainer::UpdateBehavioralCloning(UpdateStats& st) {
   const MatrixXd expert_n = Normalized(expert_obs_);
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
-  VectorXd grad(actor_.num_params());
-  Mlp::Cache cache;
   double loss = 0;
   int count = 0;
-  for (int epoch = 0; epoch < bc.num_epoch; ++epoch) {
-    Shuffle(order, rng_);
-    for (int i = 0; i < batches; ++i) {
-      MatrixXd x(obs_size_, batch);
-      ActionMatrix acts(dist_.num_branches(), batch);
-      for (int j = 0; j < batch; ++j) {
-        x.col(j) = expert_n.col(order[i * batch + j]);
-        acts.col(j) = expert_actions_.col(order[i * batch + j]);
-      }
-      MatrixXd dlogits;
-      loss += BcLoss(dist_, actor_.Forward(x, cache), acts, dlogits);
-      grad.setZero();
-      actor_.Backward(cache, dlogits, grad);
-      bc_adam_.Step(actor_.params(), grad, lr);
-      ++count;
-    }
-  }
+  for (int epoch = 0; epoch < bc.num_epoch; ++epoch)
+    BcEpoch(expert_n, expert_actions_, order, batches, batch, lr, bc_adam_, loss, count);
   st.has_bc = true;
   st.bc_loss = count > 0 ? loss / count : 0.0;
+}
+
+void PpoTrainer::BcEpoch(const MatrixXd& obs_n, const ActionMatrix& actions,
+                         std::vector<int>& order, int batches, int batch, double lr, Adam& adam,
+                         double& loss, int& count) {
+  Shuffle(order, rng_);
+  VectorXd grad(actor_.num_params());
+  Mlp::Cache cache;
+  for (int i = 0; i < batches; ++i) {
+    MatrixXd x(obs_size_, batch);
+    ActionMatrix acts(dist_.num_branches(), batch);
+    for (int j = 0; j < batch; ++j) {
+      x.col(j) = obs_n.col(order[i * batch + j]);
+      acts.col(j) = actions.col(order[i * batch + j]);
+    }
+    MatrixXd dlogits;
+    loss += BcLoss(dist_, actor_.Forward(x, cache), acts, dlogits);
+    grad.setZero();
+    actor_.Backward(cache, dlogits, grad);
+    adam.Step(actor_.params(), grad, lr);
+    ++count;
+  }
+}
+
+double PpoTrainer::CloneBehavior(const Demonstrations& demos, int epochs, int batch_size,
+                                 double learning_rate) {
+  demos.Validate(obs_size_, dist_.branch_sizes());
+  if (epochs < 1 || batch_size < 1 || !(learning_rate > 0))
+    throw Error("warm start: expected epochs >= 1, batch_size >= 1 and learning_rate > 0");
+  MatrixXd obs;
+  ActionMatrix actions;
+  VectorXd done;
+  DemoMatrices(demos, obs_size_, dist_.num_branches(), obs, actions, done);
+  const int batches = static_cast<int>(obs.cols()) / batch_size;
+  if (batches == 0)
+    throw Error("warm start: " + std::to_string(obs.cols()) +
+                " demonstration steps, fewer than one batch of " + std::to_string(batch_size));
+  const MatrixXd obs_n = Normalized(obs);
+  Adam adam(actor_.num_params(), AdamOptions{});
+  std::vector<int> order(obs.cols());
+  std::iota(order.begin(), order.end(), 0);
+  double loss = 0;
+  for (int epoch = 0; epoch < epochs; ++epoch) {
+    loss = 0;
+    int count = 0;
+    BcEpoch(obs_n, actions, order, batches, batch_size, learning_rate, adam, loss, count);
+    loss /= count;
+  }
+  return loss;
 }
 
 Policy PpoTrainer::MakePolicy() const {

@@ -14,6 +14,7 @@
 #include "retractbench/algorithms/checkpoint.h"
 #include "retractbench/algorithms/ppo.h"
 #include "retractbench/common/atomic_file.h"
+#include "retractbench/common/cpu_time.h"
 #include "retractbench/common/error.h"
 
 namespace rb {
@@ -95,6 +96,15 @@ LoopState LoadCheckpoint(const fs::path& file, PpoTrainer& trainer) {
   return s;
 }
 
+using Clock = std::chrono::steady_clock;
+
+// Adds the time since `since` to `total` and moves `since` to now: one clock read per boundary.
+void Lap(Clock::time_point& since, double& total) {
+  const Clock::time_point now = Clock::now();
+  total += std::chrono::duration<double>(now - since).count();
+  since = now;
+}
+
 double MeanReturn(const std::deque<double>& r) {
   if (r.empty()) return std::nan("");
   return std::accumulate(r.begin(), r.end(), 0.0) / static_cast<double>(r.size());
@@ -121,7 +131,7 @@ fs::path PresetPath(const fs::path& data_dir, const std::string& task, const std
 }
 
 TrainResult Train(const TrainOptions& options, Environment& env, const Demonstrations* demos,
-                  const fs::path& run_dir) {
+                  const fs::path& run_dir, const WarmStart& warm_start) {
   const int obs_size = env.observation_size();
   PpoTrainer trainer(options, obs_size, env.branch_sizes(), demos);
   fs::create_directories(run_dir / "checkpoints");
@@ -144,6 +154,10 @@ TrainResult Train(const TrainOptions& options, Environment& env, const Demonstra
     result.resumed = true;
   } else {
     WriteFileAtomic(run_dir / "config.yaml", TrainOptionsToYaml(options));
+    if (warm_start.demos != nullptr)
+      result.warm_start_loss = trainer.CloneBehavior(*warm_start.demos, warm_start.epochs,
+                                                     warm_start.batch_size,
+                                                     warm_start.learning_rate);
   }
   CsvLog episodes_csv(episodes_path, episode_header, latest.empty());
   CsvLog updates_csv(updates_path, update_header, latest.empty());
@@ -170,21 +184,28 @@ TrainResult Train(const TrainOptions& options, Environment& env, const Demonstra
   if (st.env_steps >= options.max_steps) return finish(true);
 
   timing("start");
-  const auto t0 = std::chrono::steady_clock::now();
+  TrainTiming& tt = result.timing;
+  const double cpu0 = ThreadCpuSeconds();
+  const Clock::time_point t0 = Clock::now();
+  Clock::time_point lap = t0;
   const std::int64_t start_steps = st.env_steps;
   const int horizon = options.time_horizon;
   Trajectory traj;
   std::vector<double> obs = env.Reset(trainer.rng());
+  Lap(lap, tt.environment_s);
   double episode_return = 0;
   std::int64_t episode_length = 0;
   std::vector<double> episode_signals(trainer.signal_names().size(), 0.0);
   bool aborted = false;
 
   while (st.env_steps < options.max_steps) {
+    lap = Clock::now();  // bookkeeping since the last lap is left to other_s()
     const std::vector<std::uint8_t> mask = env.ActionMask();
     double log_prob = 0;
     const std::vector<int> actions = trainer.Act(obs, mask, &log_prob);
+    Lap(lap, tt.inference_s);
     StepResult sr = env.Step(actions);
+    Lap(lap, tt.environment_s);
     if (static_cast<int>(sr.observation.size()) != obs_size)
       throw Error(env.name() + ": Step returned an observation of the wrong size");
     ++st.env_steps;
@@ -201,11 +222,14 @@ TrainResult Train(const TrainOptions& options, Environment& env, const Demonstra
     if (episode_end || traj.size() >= horizon) {
       traj.next_observation = sr.observation;
       traj.terminal = sr.terminal;
+      lap = Clock::now();
       const std::vector<double> sums = trainer.ProcessTrajectory(traj);
+      Lap(lap, tt.trajectory_s);
       for (size_t k = 0; k < sums.size(); ++k) episode_signals[k] += sums[k];
       traj.clear();
       if (trainer.ReadyToUpdate()) {
         const UpdateStats u = trainer.Update();
+        Lap(lap, tt.update_s);
         ++st.updates;
         std::string row = std::to_string(st.env_steps) + "," + std::to_string(st.updates) + "," +
                           std::to_string(u.buffer) + "," + Num(u.policy_loss) + "," +
@@ -245,7 +269,9 @@ TrainResult Train(const TrainOptions& options, Environment& env, const Demonstra
         SaveCheckpoint(run_dir, trainer, st, options.keep_checkpoints);
         timing("checkpoint");
       }
+      lap = Clock::now();
       obs = env.Reset(trainer.rng());
+      Lap(lap, tt.environment_s);
     } else {
       obs = std::move(sr.observation);
     }
@@ -255,8 +281,9 @@ TrainResult Train(const TrainOptions& options, Environment& env, const Demonstra
     }
   }
 
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  tt.seconds = seconds;
+  tt.cpu_seconds = ThreadCpuSeconds() - cpu0;
   result.env_steps_per_s = seconds > 0 ? static_cast<double>(st.env_steps - start_steps) / seconds : 0;
   if (aborted) return finish(false);
   // Final checkpoint: the run is complete; a later call returns at once.

@@ -5,6 +5,7 @@ add_library(rb_suite
   policies.cpp
   episode.cpp
   benchmark.cpp
+  train_benchmark.cpp
   retraction_environment.cpp
   manifest.cpp
   evaluation.cpp

@@ -1,9 +1,8 @@
 #include "retractbench/suite/benchmark.h"
 
-#include <time.h>
-
 #include <chrono>
 
+#include "retractbench/common/cpu_time.h"
 #include "retractbench/common/error.h"
 #include "retractbench/suite/policies.h"
 #include "retractbench/suite/retraction_task.h"
@@ -13,13 +12,6 @@ namespace {
 
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
-
-// CPU time of this thread: on a shared machine it tells what one core would do.
-double CpuSeconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
 }  // namespace
@@ -39,7 +31,7 @@ EnvBenchmark BenchmarkEnv(const Scene& scene, const std::string& backend, const 
   int direction = 1;
   double checksum = 0;
   t0 = std::chrono::steady_clock::now();
-  const double free_cpu0 = CpuSeconds();
+  const double free_cpu0 = ThreadCpuSeconds();
   for (int i = 0; i < options.free_steps; ++i) {
     if (i % 200 == 0) direction = -direction;
     const TaskStep s = task.Step({direction, 0, 0});
@@ -47,7 +39,7 @@ EnvBenchmark BenchmarkEnv(const Scene& scene, const std::string& backend, const 
     if (s.truncated) task.Reset(high);
   }
   b.free_steps_per_s = options.free_steps / Seconds(t0);
-  b.free_steps_per_cpu_s = options.free_steps / (CpuSeconds() - free_cpu0);
+  b.free_steps_per_cpu_s = options.free_steps / (ThreadCpuSeconds() - free_cpu0);
 
   // Grasped: grasp over the tumour, then move the fat back and forth between two points short of
   // the target (reaching it would end the episode).
@@ -71,9 +63,9 @@ EnvBenchmark BenchmarkEnv(const Scene& scene, const std::string& backend, const 
       continue;
     }
     t0 = std::chrono::steady_clock::now();
-    const double c0 = CpuSeconds();
+    const double c0 = ThreadCpuSeconds();
     const TaskStep s = task.Step(a);
-    cpu += CpuSeconds() - c0;
+    cpu += ThreadCpuSeconds() - c0;
     elapsed += Seconds(t0);
     ++timed;
     checksum += s.reward;

@@ -1,16 +1,11 @@
-#include <unistd.h>
-
 #include <iostream>
 
 #include "commands/commands.h"
-#include <chrono>
-#include <filesystem>
-
 #include "retractbench/algorithms/bench.h"
 #include "retractbench/algorithms/train.h"
 #include "retractbench/common/error.h"
 #include "retractbench/suite/benchmark.h"
-#include "retractbench/suite/retraction_environment.h"
+#include "retractbench/suite/train_benchmark.h"
 
 namespace rb {
 
@@ -33,9 +28,10 @@ void AddBenchCommand(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(1, 10'000'000));
   env->add_flag("--json", opt->json, "Print one JSON object on stdout");
   struct TrainBenchOptions {
-    std::string task = "retraction", algo = "ppo", backend = "bullet";
+    std::string task = "retraction", algo = "ppo", backend = "bullet", out;
     long long steps = 100'000;
-    bool json = false;
+    std::uint64_t seed = 0;
+    bool json = false, from_scratch = false;
   };
   auto topt = std::make_shared<TrainBenchOptions>();
   CLI::App* train = bench->add_subcommand("train", "Training env steps per second, updates included");
@@ -44,37 +40,32 @@ void AddBenchCommand(CLI::App& app) {
   train->add_option("--backend", topt->backend, "Tissue backend (retraction)")->capture_default_str();
   train->add_option("--steps", topt->steps, "Environment steps timed")
       ->capture_default_str()->check(CLI::Range(1000LL, 100'000'000LL));
+  train->add_option("--seed", topt->seed, "Training seed (retraction)")->capture_default_str();
+  train->add_flag("--from-scratch", topt->from_scratch,
+                  "Retraction: no warm start (the young policy mostly moves freely)");
+  train->add_option("--out", topt->out,
+                    "Retraction: keep the run folder here (new or empty), e.g. for `eval`");
   train->add_flag("--json", topt->json, "Print one JSON object on stdout");
   train->callback([topt] {
     if (topt->algo != "ppo" && topt->algo != "gail") {
       throw Error("--algo: expected ppo or gail, got '" + topt->algo + "'");
     }
-    TrainOptions options = LoadTrainOptions(PresetPath(DataDir(), topt->task, topt->algo));
-    double rate = 0;
+    nlohmann::json j;
     if (topt->task == "retraction") {
-      const Scene scene = LoadScene(DefaultScenePath());
-      RetractionEnvironment env(std::make_unique<RetractionTask>(scene, MakeBackend(topt->backend, scene)));
-      std::optional<Demonstrations> demos;
-      if (options.gail.enabled) {  // throughput only: the plain scripted expert, 35 episodes
-        ExpertPolicy expert;
-        Rng rng(12345);
-        demos = RecordTaskDemonstrations(env, expert, 35, rng);
-      }
-      options.max_steps = topt->steps;
-      const auto dir = std::filesystem::temp_directory_path() /
-                       ("rb-bench-train-" + std::to_string(::getpid()));
-      std::filesystem::remove_all(dir);
-      const TrainResult r = Train(options, env, demos ? &*demos : nullptr, dir);
-      std::filesystem::remove_all(dir);
-      rate = r.env_steps_per_s;
+      TrainBenchmarkOptions o;
+      o.algo = topt->algo;
+      o.steps = topt->steps;
+      o.seed = topt->seed;
+      o.warm_start = !topt->from_scratch;
+      o.run_dir = topt->out;
+      j = ToJson(BenchmarkTrain(LoadScene(DefaultScenePath()), topt->backend, o));
     } else {
-      rate = BenchTrain(topt->task, topt->algo, options, topt->steps).env_steps_per_s;
+      const TrainOptions options = LoadTrainOptions(PresetPath(DataDir(), topt->task, topt->algo));
+      j = {{"task", topt->task},
+           {"algo", topt->algo},
+           {"steps", topt->steps},
+           {"env_steps_per_s", BenchTrain(topt->task, topt->algo, options, topt->steps).env_steps_per_s}};
     }
-    const nlohmann::json j = {{"task", topt->task},
-                              {"algo", topt->algo},
-                              {"backend", topt->task == "retraction" ? topt->backend : ""},
-                              {"steps", topt->steps},
-                              {"env_steps_per_s", rate}};
     std::cout << (topt->json ? j.dump() : j.dump(2)) << "\n";
   });
 

@@ -65,6 +65,11 @@ class PpoTrainer {
   std::vector<double> ProcessTrajectory(const Trajectory& trajectory);
   bool ReadyToUpdate() const { return buffer_count_ > options_.buffer_size; }
   UpdateStats Update();
+  // Supervised warm start of the actor (train.h's WarmStart): `epochs` passes of minibatch
+  // cross-entropy toward `demos`' actions with a fresh Adam at `learning_rate`, shuffled with
+  // the trainer's RNG. Returns the last epoch's mean loss.
+  double CloneBehavior(const Demonstrations& demos, int epochs, int batch_size,
+                       double learning_rate);
 
   std::int64_t step() const { return step_; }
   const std::vector<std::string>& signal_names() const { return signal_names_; }
@@ -83,6 +88,12 @@ class PpoTrainer {
   };
   Eigen::MatrixXd Normalized(const Eigen::MatrixXd& obs) const;
   void UpdateBehavioralCloning(UpdateStats& stats);
+  // One epoch of BC minibatches: shuffles `order` (kept across epochs) and takes `batches`
+  // minibatches of `batch` columns of obs_n / actions in it, each an Adam step of the actor;
+  // adds each minibatch's loss to `loss` and counts it.
+  void BcEpoch(const Eigen::MatrixXd& obs_n, const ActionMatrix& actions, std::vector<int>& order,
+               int batches, int batch, double learning_rate, Adam& adam, double& loss,
+               int& count);
 
   TrainOptions options_;
   int obs_size_;
