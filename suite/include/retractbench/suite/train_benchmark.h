@@ -48,8 +48,7 @@ struct WarmStartDemoOptions {
 };
 
 // ParkingExpert rollouts from training starts drawn from `rng`, labelled with its actions.
-// Costs the grasped steps up to each park: about 1,600 grasped steps in all with the defaults
-// (1.7 s of CPU on either backend; the cloning takes about 1 s more).
+// Costs the grasped steps up to each park: about 1,600 grasped steps in all with the defaults.
 Demonstrations WarmStartDemonstrations(RetractionEnvironment& env, const WarmStartDemoOptions& options,
                                        Rng& rng);
 
