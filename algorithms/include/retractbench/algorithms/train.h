@@ -66,7 +66,9 @@ struct WarmStart {
 };
 
 // Trains for options.max_steps environment steps. `demos` is needed for GAIL/BC (else may be
-// null). Throws rb::Error for bad input (sizes, a corrupt or mismatched checkpoint).
+// null); `warm_start` clones an actor first on a fresh run (not recorded in config.yaml; the
+// checkpoints carry its result). Throws rb::Error for bad input (sizes, a corrupt or
+// mismatched checkpoint).
 TrainResult Train(const TrainOptions& options, Environment& env, const Demonstrations* demos,
                   const std::filesystem::path& run_dir, const WarmStart& warm_start = {});
 
