@@ -27,7 +27,7 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 
 # One library per top-level folder; dependencies point one way (docs/ARCHITECTURE.md):
 # suite -> {algorithms, backends, calibrate, reports}; calibrate -> backends; all -> common.
-foreach(dir common backends render algorithms calibrate reports suite demos)
+foreach(dir common backends render algorithms calibrate reports suite demos python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -20,6 +20,8 @@ packages=(
   gnuplot-nox
   # cluster executor and its integration test
   slurm-wlm munge
+  # the Python module (pybind11), its tests, and the torch example
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-torch
 )
 
 missing=()

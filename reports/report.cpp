@@ -35,7 +35,7 @@ Context LoadContext(const fs::path& runs_dir, const ReportOptions& options) {
     c.total_steps = std::max(c.total_steps, r.steps);
     for (const auto& [b, e] : r.evaluations) c.eval_backends.insert(b);
     if (!r.finished) c.warnings.push_back(r.name + ": not finished (manifest 'finished' is not true)");
-    if (r.episodes.empty()) c.warnings.push_back(r.name + ": no episodes in episodes.csv");
+    if (r.episodes.empty() && !r.external) c.warnings.push_back(r.name + ": no episodes in episodes.csv");
     if (!r.evaluations.count(r.backend)) {
       c.warnings.push_back(r.name + ": no evaluation-" + r.backend +
                            ".json (left out of ATE and heatmaps)");

@@ -161,7 +161,10 @@ Table SpeedTable(const Context& c) {
     for (const auto& [algo, runs] : by_algo) {
       std::vector<double> rate, hours, active_rate, active_hours;
       std::int64_t steps = 0;
+      // External policies trained elsewhere: their wall time is the evaluation's, not training.
+      if (std::all_of(runs.begin(), runs.end(), [](const RunRecord* r) { return r->external; })) continue;
       for (const RunRecord* r : runs) {
+        if (r->external) continue;
         steps = std::max(steps, r->steps);
         if (auto s = StepsPerSecond(*r)) {
           rate.push_back(*s);
@@ -195,7 +198,7 @@ Table SuiteTimeTable(const Context& c) {
   t.caption = "The whole suite on its machine: from the first job's start to the last job's end";
   t.columns = {"Runs", "Finished", "Total steps", "Machine", "First start (UTC)", "Last end (UTC)",
                "Span (h)", "Steps/s over the span", "Job wall time, summed (h)"};
-  std::int64_t steps = 0, finished = 0;
+  std::int64_t steps = 0, finished = 0, suite_runs = 0;
   std::set<std::string> machines;
   const RunRecord *first = nullptr, *last = nullptr;
   bool all_ended = true;
@@ -203,6 +206,8 @@ Table SuiteTimeTable(const Context& c) {
   // LoadRun has checked every time, so no message here can name a bad one.
   auto utc = [](const std::string& time) { return ParseUtcTime(time, "manifest"); };
   for (const RunRecord& r : c.runs) {
+    if (r.external) continue;  // evaluated outside the suite's run, at any time
+    ++suite_runs;
     steps += r.steps;
     finished += r.finished;
     machines.insert(r.machine.empty() ? "unknown" : r.machine);
@@ -222,11 +227,11 @@ Table SuiteTimeTable(const Context& c) {
     if (s > 0) rate = FormatFixed(static_cast<double>(steps) / s, 0);
     summed = FormatFixed(job_seconds / 3600, 2);
   }
-  t.rows.push_back({std::to_string(c.runs.size()), std::to_string(finished), std::to_string(steps),
+  t.rows.push_back({std::to_string(suite_runs), std::to_string(finished), std::to_string(steps),
                     machines.size() == 1 ? *machines.begin()
                                          : "mixed (" + std::to_string(machines.size()) + " machines)",
                     first ? first->start_time : "", end, span, rate, summed});
-  t.notes = "From the manifests: total steps is the sum of their steps (planned steps, for an "
+  t.notes = "From the manifests of the suite's runs (external policies left out): total steps is the sum of their steps (planned steps, for an "
             "unfinished run); the times are start_time and end_time. The span counts everything "
             "between the first start and the last end: evaluations, the time workers waited for a "
             "job, and "

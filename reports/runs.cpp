@@ -407,7 +407,10 @@ RunRecord LoadRun(const fs::path& dir, const SceneOutline& outline) {
   run.algo = m.String("algo");
   run.backend = m.String("backend");
   run.seed = m.Integer("seed", 0);
-  run.steps = m.Integer("steps", 1);
+  // An external policy's run (eval --policy-cmd, the Python module's evaluate()) may have trained
+  // outside the suite for an unknown number of steps: 0 is allowed there.
+  run.external = manifest.contains("external");
+  run.steps = m.Integer("steps", run.external ? 0 : 1);
   run.start_time = m.String("start_time");
   if (manifest.contains("end_time")) run.end_time = m.String("end_time");
   run.finished = manifest.contains("finished") && m.Boolean("finished");

@@ -12,6 +12,8 @@ add_library(rb_suite
   compare_backends.cpp
   frames.cpp
   policy_field.cpp
+  external_policy.cpp
+  external_run.cpp
 )
 target_include_directories(rb_suite PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Never link OpenGL::GL here: GL calls would go to GLVND and draw nothing (physics.md §4).

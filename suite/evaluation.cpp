@@ -1,6 +1,10 @@
 #include "retractbench/suite/evaluation.h"
 
 #include <cmath>
+#include <sstream>
+
+#include "retractbench/common/atomic_file.h"
+#include "retractbench/common/error.h"
 
 namespace rb {
 
@@ -32,6 +36,27 @@ nlohmann::json ToJson(const GridEvaluation& e) {
           {"starts", e.per_start.size()}, {"success_rate", e.success_rate},
           {"ate", e.ate},              {"tear_rate", e.tear_rate},
           {"per_start", per}};
+}
+
+nlohmann::json WriteEvaluationFile(const std::filesystem::path& run_dir, const GridEvaluation& e,
+                                   const std::filesystem::path& recorded_run_dir) {
+  nlohmann::json j = ToJson(e);
+  j["run_dir"] = (recorded_run_dir.empty() ? run_dir : recorded_run_dir).string();
+  WriteFileAtomic(run_dir / ("evaluation-" + e.backend + ".json"), j.dump(2) + "\n");
+  return j;
+}
+
+void SetEvaluationGrid(Scene& scene, const std::string& text, const std::string& option) {
+  int nx = 0, ny = 0;
+  char x = 0;
+  std::istringstream in(text);
+  std::string rest;
+  if (!(in >> nx >> x >> ny) || x != 'x' || (in >> rest) || nx < 1 || ny < 1 || nx > 100 ||
+      ny > 100) {
+    throw Error(option + ": expected NXxNY with 1..100 each, e.g. 7x7, got \"" + text + "\"");
+  }
+  scene.evaluation_grid.nx = nx;
+  scene.evaluation_grid.ny = ny;
 }
 
 }  // namespace rb

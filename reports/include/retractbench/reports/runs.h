@@ -84,6 +84,8 @@ struct RunRecord {
   std::string start_time, end_time;  // ISO 8601 UTC as in the manifest; end empty if absent
   std::string machine;  // the manifest's machine.cpu and .cores, e.g. "AMD EPYC, 2 cores"
   bool finished = false;
+  // A policy trained outside the suite (manifest key "external"): no episodes or updates.
+  bool external = false;
   double extrinsic_strength = 1;  // config.yaml reward_signals.extrinsic.strength
   std::vector<EpisodeRecord> episodes;
   std::vector<UpdateRecord> updates;

@@ -3,6 +3,7 @@
 // episode per start, recording success, tumour exposure, grasp point, steps and tear. ATE is the
 // mean exposure over the starts, unsuccessful episodes counting 0 (DESIGN.md).
 #include <nlohmann/json.hpp>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -22,5 +23,15 @@ struct GridEvaluation {
 GridEvaluation EvaluateGrid(RetractionTask& task, TaskPolicy& policy, std::uint64_t seed);
 
 nlohmann::json ToJson(const GridEvaluation& e);
+
+// Writes ToJson(e) plus "run_dir" to RUN_DIR/evaluation-<backend>.json (atomically): the file
+// the report reads for every run, trained or external. `recorded_run_dir` (default: run_dir) is
+// the "run_dir" recorded, for a folder assembled under a temporary name. Returns the JSON written.
+nlohmann::json WriteEvaluationFile(const std::filesystem::path& run_dir, const GridEvaluation& e,
+                                   const std::filesystem::path& recorded_run_dir = {});
+
+// "NXxNY" (1..100 each, e.g. "7x7") -> the scene's evaluation grid size; throws rb::Error naming
+// `option` otherwise. The grid keeps the scene's extent.
+void SetEvaluationGrid(Scene& scene, const std::string& text, const std::string& option);
 
 }  // namespace rb

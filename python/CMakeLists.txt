@@ -1,0 +1,64 @@
+# The Python module `retractbench` (docs/python.md): a pybind11 extension `_core` over rb_suite
+# plus the pure-Python package beside it (spaces, the gymnasium-style Env, evaluate), assembled in
+# ${CMAKE_CURRENT_BINARY_DIR} so `PYTHONPATH=build/python python3 -c "import retractbench"` works
+# from the build tree without installation.
+
+# Debian's interpreter is the one ci/install-deps.sh gives numpy, pytest and torch; prefer it over
+# an interpreter earlier on PATH (pyenv, conda) unless the user names one with -DPython3_EXECUTABLE.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.10 CONFIG REQUIRED)
+
+# The extension is a shared object: the static libraries it links must be position independent.
+set_property(TARGET rb_common rb_backends rb_render rb_algorithms rb_suite
+             PROPERTY POSITION_INDEPENDENT_CODE ON)
+
+set(RB_PY_PACKAGE ${CMAKE_CURRENT_BINARY_DIR}/retractbench)
+pybind11_add_module(rb_python_core MODULE
+  src/module.cpp
+  src/env_core.cpp
+  src/vec_core.cpp
+)
+set_target_properties(rb_python_core PROPERTIES OUTPUT_NAME _core
+                                                LIBRARY_OUTPUT_DIRECTORY ${RB_PY_PACKAGE})
+target_link_libraries(rb_python_core PRIVATE rb_suite Threads::Threads)
+
+# The package's Python files, copied beside the extension at every build.
+file(GLOB RB_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/retractbench/*.py)
+set(RB_PY_COPIES)
+foreach(src ${RB_PY_SOURCES})
+  get_filename_component(name ${src} NAME)
+  add_custom_command(OUTPUT ${RB_PY_PACKAGE}/${name}
+                     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${src} ${RB_PY_PACKAGE}/${name}
+                     DEPENDS ${src})
+  list(APPEND RB_PY_COPIES ${RB_PY_PACKAGE}/${name})
+endforeach()
+add_custom_target(rb_python ALL DEPENDS ${RB_PY_COPIES} rb_python_core)
+
+if(RETRACTBENCH_BUILD_TESTS)
+  # pytest under CTest, one test per file so ctest -j runs them side by side. A file that
+  # collects no test makes pytest exit 5, which fails like any other non-zero status.
+  set(RB_PY_TEST_ENV
+      "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}"
+      "RETRACTBENCH_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+      "RETRACTBENCH_EXE=$<TARGET_FILE:retractbench>"
+      "PYTHONDONTWRITEBYTECODE=1")
+  file(GLOB RB_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
+  foreach(test ${RB_PY_TESTS})
+    get_filename_component(name ${test} NAME_WE)
+    add_test(NAME python.${name}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(python.${name} PROPERTIES ENVIRONMENT "${RB_PY_TEST_ENV}" TIMEOUT 600)
+  endforeach()
+  # The example end to end at small scale: DAgger with torch, evaluate(), a report beside
+  # synthetic PPO and GAIL runs (examples/run_example_test.sh).
+  add_test(NAME python.example_bc_agent
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_example.sh ${Python3_EXECUTABLE}
+                   $<TARGET_FILE:retractbench> ${CMAKE_BINARY_DIR}/reports/make_fake_runs
+                   ${CMAKE_CURRENT_BINARY_DIR}/example-test
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python.example_bc_agent PROPERTIES ENVIRONMENT "${RB_PY_TEST_ENV}" TIMEOUT 600)
+endif()
