@@ -16,7 +16,7 @@ set_property(TARGET rb_common rb_backends rb_render rb_algorithms rb_suite
              PROPERTY POSITION_INDEPENDENT_CODE ON)
 
 set(RB_PY_PACKAGE ${CMAKE_CURRENT_BINARY_DIR}/retractbench)
-pybind11_add_module(rb_python_core MODULE
+pybind11_add_module(rb_python_core MODULE NO_EXTRAS  # no LTO: a link of minutes on 2 cores
   src/module.cpp
   src/env_core.cpp
   src/vec_core.cpp

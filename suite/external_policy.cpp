@@ -138,6 +138,19 @@ void ProcessPolicy::Kill() {
   pid_ = -1;
 }
 
+std::string ProcessPolicy::ExitedOr(const std::string& otherwise) {
+  // It usually has exited already; wait a little for its status, never indefinitely.
+  for (int i = 0; i < 200 && pid_ > 0; ++i) {
+    int status = 0;
+    if (waitpid(pid_, &status, WNOHANG) == pid_) {
+      pid_ = -1;
+      return ExitDescription(status);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return otherwise;
+}
+
 void ProcessPolicy::Fail(const std::string& message) {
   Kill();
   throw Error("policy command \"" + options_.command + "\": " + message);
@@ -150,13 +163,9 @@ void ProcessPolicy::Send(const std::string& line) {
     const ssize_t n = write(to_child_, data.data() + done, data.size() - done);
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) {
-      int status = 0;
-      if (errno == EPIPE && waitpid(pid_, &status, 0) == pid_) {
-        pid_ = -1;
-        Fail("the policy process " + ExitDescription(status) + " (episode " +
-             std::to_string(episode_) + ", step " + std::to_string(step_) + ")");
-      }
-      Fail(std::string("writing to the policy process: ") + std::strerror(errno));
+      const std::string where = "episode " + std::to_string(episode_) + ", step " + std::to_string(step_);
+      if (errno == EPIPE) Fail(where + ": the policy process " + ExitedOr("closed its stdin"));
+      Fail(where + ": writing to the policy process: " + std::strerror(errno));
     }
     done += static_cast<size_t>(n);
   }
@@ -190,10 +199,7 @@ std::string ProcessPolicy::ReceiveLine(const std::string& context) {
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
       // End of its stdout: it exited (or closed it). Report how.
-      int status = 0;
-      std::string how = "closed its stdout";
-      if (waitpid(pid_, &status, 0) == pid_) pid_ = -1, how = ExitDescription(status);
-      Fail(context + ": the policy process " + how + " before answering" +
+      Fail(context + ": the policy process " + ExitedOr("closed its stdout") + " before answering" +
            (buffer_.empty() ? "" : " (after the partial line " + Excerpt(buffer_) + ")"));
     }
     buffer_.append(chunk, static_cast<size_t>(n));

@@ -12,12 +12,13 @@ VecCore::VecCore(const EnvOptions& options, int num_envs, int threads) {
   if (threads == 0) {
     threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   }
-  threads = std::min(threads, num_envs);
+  threads_ = std::min(threads, num_envs);
   // Built here, one after another: each backend settles once (~0.2 s).
   for (int i = 0; i < num_envs; ++i) envs_.push_back(std::make_unique<EnvCore>(options));
   needs_reset_.assign(num_envs, 1);
   errors_.resize(num_envs);
-  for (int w = 0; w < threads; ++w) workers_.emplace_back([this, w] { Worker(w); });
+  workers_.reserve(threads_);
+  for (int w = 0; w < threads_; ++w) workers_.emplace_back([this, w] { Worker(w); });
 }
 
 VecCore::~VecCore() {

@@ -25,7 +25,7 @@ class VecCore {
   VecCore& operator=(const VecCore&) = delete;
 
   int size() const { return static_cast<int>(envs_.size()); }
-  int threads() const { return static_cast<int>(workers_.size()); }
+  int threads() const { return threads_; }
   // Environment i is seeded with seed + i (as gymnasium's vector envs do); no seed: each stream
   // continues. `starts` (m, one per environment, or empty) replace the sampled starts. `out` gets
   // one outcome per environment.
@@ -43,6 +43,7 @@ class VecCore {
 
   std::vector<std::unique_ptr<EnvCore>> envs_;
   std::vector<char> needs_reset_;
+  int threads_ = 1;  // set before any worker starts (workers read it)
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable start_cv_, done_cv_;

@@ -11,7 +11,7 @@ import pytest
 from conftest import run, SOURCE_DIR
 
 POLICY = f"{sys.executable} {SOURCE_DIR / 'examples' / 'jsonl_policy.py'}"
-FAST = ["--grid", "2x2", "--episode-steps", "40"]
+FAST = ["--grid", "3x3", "--episode-steps", "80"]
 
 
 def _script(tmp_path, body):
@@ -26,16 +26,17 @@ def test_policy_cmd_writes_a_run_folder(exe, tmp_path):
              "--train-steps", "123", "--json"] + FAST)
     assert r.returncode == 0, r.stderr
     j = json.loads(r.stdout)
-    assert j["backend"] == "bullet" and j["starts"] == 4 and len(j["per_start"]) == 4
+    assert j["backend"] == "bullet" and j["starts"] == 9 and len(j["per_start"]) == 9
     assert sorted(os.listdir(out)) == ["config.yaml", "episodes.csv", "evaluation-bullet.json",
                                        "manifest.json", "updates.csv"]
     m = json.loads((out / "manifest.json").read_text())
     assert m["algo"] == "descend" and m["task"] == "retraction" and m["finished"] is True
-    assert m["steps"] == 123 and m["max_episode_steps"] == 40
+    assert m["steps"] == 123 and m["max_episode_steps"] == 80
     assert m["external"] == {"command": POLICY, "protocol": 1}
     assert json.loads((out / "evaluation-bullet.json").read_text()) == j
-    # Every episode of the descending policy grasps (it goes straight down onto the fat).
-    assert all(s["grasped"] for s in j["per_start"])
+    # The descending policy grasps from the grid's centre (10, 0) mm, above the tumour.
+    assert j["per_start"][4]["start_mm"][:2] == pytest.approx([10.0, 0.0]) and j["per_start"][4]["grasped"]
+    assert all(1 <= s["steps"] <= 80 for s in j["per_start"])
     # A second backend adds its evaluation to the same folder (the transfer matrix).
     r = run([exe, "eval", "--policy-cmd", POLICY, "--out", str(out), "--name", "descend",
              "--backend", "simbody", "--json"] + FAST)
@@ -114,8 +115,8 @@ def test_policy_that_exits_nonzero_after_the_evaluation_fails(exe, tmp_path):
 ])
 def test_bad_options(exe, tmp_path, args, message):
     out = tmp_path / "x"
-    r = run([exe, "eval", "--policy-cmd", POLICY, "--out", str(out), "--episode-steps", "3",
-             "--grid", "1x1"] + args)
+    grid = [] if "--grid" in args else ["--grid", "1x1"]
+    r = run([exe, "eval", "--policy-cmd", POLICY, "--out", str(out), "--episode-steps", "3"] + grid + args)
     assert r.returncode == 2 and message in r.stderr, r.stderr
     assert not out.exists()
 

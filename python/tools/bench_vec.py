@@ -10,6 +10,7 @@ same number of steps of a hovering tip from training starts. Prints one JSON obj
 
 import argparse
 import json
+import os
 import time
 
 import numpy as np
@@ -78,9 +79,12 @@ def main():
     wall, cpu = timed(run_single, args.steps)
     assert all(e._core.needs_reset() is False for e in singles)
     out["single_grasped_steps_per_s"] = n * args.steps / wall
+    out["single_grasped_steps_per_cpu_s"] = n * args.steps / cpu
     grasp_all_vec(vec, s)
     wall_v, cpu_v = timed(run_vec, args.steps)
     out["vec_grasped_steps_per_s"] = n * args.steps / wall_v
+    # Process CPU time: every worker thread's, so this is the cost per step, not the speed-up.
+    out["vec_grasped_steps_per_cpu_s"] = n * args.steps / cpu_v
     out["grasped_speedup"] = out["vec_grasped_steps_per_s"] / out["single_grasped_steps_per_s"]
 
     for e in singles:
@@ -102,6 +106,7 @@ def main():
     out["single_free_steps_per_s"] = n * free / wall
     wall, _ = timed(hover_vec, free)
     out["vec_free_steps_per_s"] = n * free / wall
+    out["load_average_1min"] = os.getloadavg()[0]
     print(json.dumps(out))
 
 

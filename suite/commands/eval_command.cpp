@@ -60,7 +60,12 @@ void AddEvalCommand(CLI::App& app) {
       run.details = {{"command", opt->policy_cmd}, {"protocol", 1}};
       std::string why;
       if (!run.IsValid(&why)) throw Error("--" + why);
-      ExternalEvaluationScene(run);  // a bad scene or grid fails before the process starts
+      // A bad grid or scene fails before the policy process starts.
+      if (!opt->grid.empty()) {
+        Scene probe;
+        SetEvaluationGrid(probe, opt->grid, "--grid");
+      }
+      ExternalEvaluationScene(run);
       ProcessPolicy policy({opt->policy_cmd, opt->policy_timeout, run.backend});
       const GridEvaluation e = EvaluateExternalPolicy(policy, run);
       policy.Finish();

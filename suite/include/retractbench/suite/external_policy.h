@@ -51,6 +51,8 @@ class ProcessPolicy final : public TaskPolicy {
   void Send(const std::string& line);
   std::string ReceiveLine(const std::string& context);
   [[noreturn]] void Fail(const std::string& message);
+  // How the process ended if it exits within a second (and reaps it), else `otherwise`.
+  std::string ExitedOr(const std::string& otherwise);
   void Kill();
 
   ProcessPolicyOptions options_;
