@@ -37,28 +37,7 @@ foreach(src ${RB_PY_SOURCES})
 endforeach()
 add_custom_target(rb_python ALL DEPENDS ${RB_PY_COPIES} rb_python_core)
 
-if(RETRACTBENCH_BUILD_TESTS)
-  # pytest under CTest, one test per file so ctest -j runs them side by side. A file that
-  # collects no test makes pytest exit 5, which fails like any other non-zero status.
-  set(RB_PY_TEST_ENV
-      "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}"
-      "RETRACTBENCH_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-      "RETRACTBENCH_EXE=$<TARGET_FILE:retractbench>"
-      "PYTHONDONTWRITEBYTECODE=1")
-  file(GLOB RB_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
-  foreach(test ${RB_PY_TESTS})
-    get_filename_component(name ${test} NAME_WE)
-    add_test(NAME python.${name}
-             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test}
-             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-    set_tests_properties(python.${name} PROPERTIES ENVIRONMENT "${RB_PY_TEST_ENV}" TIMEOUT 600)
-  endforeach()
-  # The example end to end at small scale: DAgger with torch, evaluate(), a report beside
-  # synthetic PPO and GAIL runs (examples/run_example_test.sh).
-  add_test(NAME python.example_bc_agent
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_example.sh ${Python3_EXECUTABLE}
-                   $<TARGET_FILE:retractbench> ${CMAKE_BINARY_DIR}/reports/make_fake_runs
-                   ${CMAKE_CURRENT_BINARY_DIR}/example-test
-           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(python.example_bc_agent PROPERTIES ENVIRONMENT "${RB_PY_TEST_ENV}" TIMEOUT 600)
-endif()
+# Its pytest tests are registered by tests/python/CMakeLists.txt (CTest needs them after
+# enable_testing()); they find the interpreter and the package through these.
+set(RB_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "interpreter the module is built for")
+set(RB_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR} CACHE INTERNAL "PYTHONPATH of the built module")

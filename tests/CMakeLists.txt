@@ -9,7 +9,7 @@ function(rb_add_test name)
                        DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(dir common backends render algorithms calibrate reports suite demos runner)
+foreach(dir common backends render algorithms calibrate reports suite demos runner python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
