@@ -10,7 +10,7 @@ mkdir -p "$work"
 "$python" examples/bc_agent.py --steps 1500 --rounds 3 --epochs 30 --eval-episode-steps 400 \
   --out "$work/runs/bullet-bc-seed0" | tee "$work/log.txt"
 grep -q "ATE" "$work/log.txt"
-"$exe" report "$work/runs" --out "$work/report" --no-render > /dev/null
+"$exe" report "$work/runs" --out "$work/report" --no-render --resamples 200 > /dev/null
 for algo in ppo gail bc; do
   grep -q "^bullet,$algo," "$work/report/tables/ate.csv" || { echo "no $algo row in ate.csv"; exit 1; }
 done

@@ -56,7 +56,8 @@ def test_report_shows_external_beside_ppo_and_gail(exe, tmp_path, source_dir):
              "--name", "descend", "--episode-steps", "30"], timeout=300)
     assert r.returncode == 0, r.stderr
     report = tmp_path / "report"
-    r = run([exe, "report", str(runs), "--out", str(report), "--no-render", "--json"], timeout=300)
+    r = run([exe, "report", str(runs), "--out", str(report), "--no-render", "--resamples", "200", "--json"],
+            timeout=300)
     assert r.returncode == 0, r.stderr
     ate = (report / "tables" / "ate.csv").read_text()
     rows = [line.split(",") for line in ate.splitlines()[1:]]

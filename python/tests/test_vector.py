@@ -61,3 +61,24 @@ def test_vector_bad_arguments():
     # A rejected step moved nothing: the next valid step is step 1.
     _, _, _, _, info = vec.step(np.zeros((2, 3), dtype=np.int64))
     assert np.all(info["steps"] == 1)
+
+
+def test_vector_success_measures_exposure_in_worker_threads():
+    # The expert's episode from (20, 0, 50) mm, recorded on a single environment, replayed on two
+    # vector environments: same termination step and the same TE, rendered in the worker threads.
+    single = retractbench.make(backend="bullet")
+    single.reset(options={"start_mm": [20, 0, 50]})
+    actions = []
+    while True:
+        a = single.expert_action()
+        actions.append(a)
+        _, _, terminated, truncated, info = single.step(a)
+        if terminated or truncated:
+            break
+    assert terminated and 0 < info["exposure"] <= 1
+    vec = retractbench.make_vec(num_envs=2, backend="bullet", num_threads=2)
+    vec.reset(options={"start_mm": [[20, 0, 50], [20, 0, 50]]})
+    for t, a in enumerate(actions):
+        _, _, term, trunc, vinfo = vec.step(np.stack([a, a]))
+        assert term.all() == (t == len(actions) - 1)
+    assert term.all() and np.all(vinfo["exposure"] == info["exposure"]) and vinfo["success"].all()
