@@ -81,14 +81,15 @@ double Discriminator::Loss(const Eigen::MatrixXd& expert, const Eigen::MatrixXd&
 }
 
 DiscriminatorStats Discriminator::Update(const Eigen::MatrixXd& expert,
-                                         const Eigen::MatrixXd& policy, Rng& rng) {
+                                         const Eigen::MatrixXd& policy, Rng& rng,
+                                         double learning_rate) {
   Eigen::MatrixXd alpha(expert.rows(), expert.cols());
   for (Eigen::Index j = 0; j < alpha.cols(); ++j)
     for (Eigen::Index i = 0; i < alpha.rows(); ++i) alpha(i, j) = rng.Uniform();
   Eigen::VectorXd grad = Eigen::VectorXd::Zero(net_.num_params());
   DiscriminatorStats stats;
   Loss(expert, policy, alpha, &grad, &stats);
-  adam_.Step(net_.params(), grad, options_.learning_rate);
+  adam_.Step(net_.params(), grad, learning_rate);
   has_updated_ = true;
   return stats;
 }

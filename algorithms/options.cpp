@@ -43,6 +43,15 @@ TrainOptions LoadTrainOptions(const std::filesystem::path& path) {
 }
 
 TrainOptions ParseTrainOptions(const YamlMap& y, const TrainOptions& defaults) {
+  return ParseTrainOptions(y, defaults, SignalMerge::kReplace);
+}
+
+TrainOptions ParseTrainOverrides(const YamlMap& y, const TrainOptions& base) {
+  return ParseTrainOptions(y, base, SignalMerge::kMerge);
+}
+
+TrainOptions ParseTrainOptions(const YamlMap& y, const TrainOptions& defaults, SignalMerge merge) {
+  const bool replace = merge == SignalMerge::kReplace;
   TrainOptions o = defaults;
   o.batch_size = y.Integer("batch_size", 1, kIntMax, o.batch_size);
   o.buffer_size = y.Integer("buffer_size", 1, kIntMax, o.buffer_size);
@@ -59,29 +68,36 @@ TrainOptions ParseTrainOptions(const YamlMap& y, const TrainOptions& defaults) {
   o.normalize = y.Boolean("normalize", o.normalize);
   o.max_steps = Steps(y, "max_steps", 1, o.max_steps);
   // A top-level gamma (0.x layout) is the default of every signal's gamma.
-  const double gamma = y.Number("gamma", 0.0, 1.0, o.extrinsic.gamma);
-  o.extrinsic.gamma = gamma;
-  o.gail.gamma = gamma;
+  // Merging, a signal's gamma changes only if a gamma is given (the base's may differ).
+  if (replace || y.Has("gamma")) {
+    const double gamma = y.Number("gamma", 0.0, 1.0, o.extrinsic.gamma);
+    o.extrinsic.gamma = gamma;
+    o.gail.gamma = gamma;
+  }
   if (auto signals = y.OptionalMap("reward_signals")) {
-    // Listing reward_signals replaces the default set: a signal absent here is off.
+    // Replacing, listing reward_signals replaces the default set: a signal absent here is off.
+    // Merging, a listed signal's keys change the base's (enabling it), an absent one is kept.
     bool any = false;
-    o.extrinsic.enabled = false;
+    if (replace) o.extrinsic.enabled = false;
     if (auto ext = signals->OptionalMap("extrinsic")) {
       any = true;
       o.extrinsic.enabled = true;
-      o.extrinsic.strength = ext->Number("strength", 0.0, kHuge, 1.0);
-      o.extrinsic.gamma = ext->Number("gamma", 0.0, 1.0, gamma);
+      o.extrinsic.strength = ext->Number("strength", 0.0, kHuge, replace ? 1.0 : o.extrinsic.strength);
+      o.extrinsic.gamma = ext->Number("gamma", 0.0, 1.0, o.extrinsic.gamma);
       ext->RejectUnknownKeys();
     }
-    o.gail.enabled = false;
+    if (replace) o.gail.enabled = false;
     if (auto g = signals->OptionalMap("gail")) {
       any = true;
       o.gail.enabled = true;
       o.gail.strength = g->Number("strength", 0.0, kHuge, o.gail.strength);
-      o.gail.gamma = g->Number("gamma", 0.0, 1.0, gamma);
+      o.gail.gamma = g->Number("gamma", 0.0, 1.0, o.gail.gamma);
       o.gail.demo_path = g->String("demo_path", o.gail.demo_path);
       o.gail.use_actions = g->Boolean("use_actions", o.gail.use_actions);
       o.gail.learning_rate = g->Number("learning_rate", 0.0, 10.0, o.gail.learning_rate);
+      o.gail.linear_schedule =
+          Choice(*g, "learning_rate_schedule", o.gail.linear_schedule ? "linear" : "constant",
+                 {"constant", "linear"}) == "linear";
       o.gail.hidden_units = g->Integer("hidden_units", 1, 100000, o.gail.hidden_units);
       o.gail.num_layers = g->Integer("num_layers", 0, 100, o.gail.num_layers);
       o.gail.gradient_penalty = g->Number("gradient_penalty", 0.0, kHuge, o.gail.gradient_penalty);
@@ -159,6 +175,9 @@ std::string TrainOptionsToYaml(const TrainOptions& o) {
       << "\n    gradient_penalty: " << o.gail.gradient_penalty
       << "\n    bootstrap_terminal: " << (o.gail.bootstrap_terminal ? "true" : "false")
       << "\n    gate_until_updated: " << (o.gail.gate_until_updated ? "true" : "false") << "\n";
+  // Written only when set, so the config.yaml of every run with ML-Agents' constant rate stays
+  // as it was before the option existed.
+  if (o.gail.enabled && o.gail.linear_schedule) s << "    learning_rate_schedule: linear\n";
   if (o.behavioral_cloning.enabled) {
     const auto& b = o.behavioral_cloning;
     s << "behavioral_cloning:\n  strength: " << b.strength << "\n  steps: " << b.steps

@@ -131,7 +131,10 @@ MatrixXd PpoTrainer::Normalized(const MatrixXd& obs) const {
 
 double PpoTrainer::Schedule(double initial, double final_value) const {
   // tf.train.polynomial_decay(power=1) over max_steps, then constant (§1.4).
-  if (!options_.linear_schedule) return initial;
+  return options_.linear_schedule ? LinearDecay(initial, final_value) : initial;
+}
+
+double PpoTrainer::LinearDecay(double initial, double final_value) const {
   const double frac =
       std::min<double>(static_cast<double>(step_), static_cast<double>(options_.max_steps)) /
       static_cast<double>(options_.max_steps);
@@ -232,6 +235,9 @@ UpdateStats PpoTrainer::Update() {
   st.epsilon = Schedule(options_.epsilon, 0.1);
   st.beta = Schedule(options_.beta, 1e-5);
   st.has_gail = discriminator_ != nullptr;
+  const double d_learning_rate = options_.gail.linear_schedule
+                                     ? LinearDecay(options_.gail.learning_rate, 1e-10)
+                                     : options_.gail.learning_rate;
 
   // Buffer-wide advantage normalisation, once per update (§1.3).
   VectorXd adv = Eigen::Map<const VectorXd>(buf_adv_.data(), n);
@@ -302,7 +308,7 @@ UpdateStats PpoTrainer::Update() {
         }
         const DiscriminatorStats ds = discriminator_->Update(
             discriminator_->Input(e_obs, e_act, e_done), discriminator_->Input(x, acts, p_done),
-            rng_);
+            rng_, d_learning_rate);
         st.discriminator.loss += ds.loss;
         st.discriminator.gradient_penalty += ds.gradient_penalty;
         st.discriminator.accuracy_policy += ds.accuracy_policy;

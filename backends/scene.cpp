@@ -153,13 +153,18 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source) {
 
   s.training_starts = ReadBox(root.Map("training_starts"));
 
-  const YamlMap grid = root.Map("evaluation_grid");
-  RequireOrdered(grid, "x_range_mm", s.evaluation_grid.x_min, s.evaluation_grid.x_max);
-  RequireOrdered(grid, "y_range_mm", s.evaluation_grid.y_min, s.evaluation_grid.y_max);
-  s.evaluation_grid.z = grid.Number("z_mm", -kBig, kBig) * kMm;
-  s.evaluation_grid.nx = grid.Integer("nx", 1, 100);
-  s.evaluation_grid.ny = grid.Integer("ny", 1, 100);
-  grid.RejectUnknownKeys();
+  auto read_grid = [](const YamlMap& grid) {
+    StartGrid g;
+    RequireOrdered(grid, "x_range_mm", g.x_min, g.x_max);
+    RequireOrdered(grid, "y_range_mm", g.y_min, g.y_max);
+    g.z = grid.Number("z_mm", -kBig, kBig) * kMm;
+    g.nx = grid.Integer("nx", 1, 100);
+    g.ny = grid.Integer("ny", 1, 100);
+    grid.RejectUnknownKeys();
+    return g;
+  };
+  s.evaluation_grid = read_grid(root.Map("evaluation_grid"));
+  if (auto v = root.OptionalMap("validation_grid")) s.validation_grid = read_grid(*v);
 
   const YamlMap ws = root.Map("workspace");
   s.workspace = ReadBox(ws);
@@ -189,6 +194,13 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source) {
   for (const Eigen::Vector3d& p : s.evaluation_grid.Points()) {
     if (!s.workspace.Contains(p)) {
       throw Error(root.Where("evaluation_grid") + ": expected every grid point inside the workspace");
+    }
+  }
+  if (s.validation_grid) {
+    for (const Eigen::Vector3d& p : s.validation_grid->Points()) {
+      if (!s.workspace.Contains(p)) {
+        throw Error(root.Where("validation_grid") + ": expected every grid point inside the workspace");
+      }
     }
   }
   if (s.kidney.Level(s.tumour.centre) >= 1.0 + 1e-9 &&

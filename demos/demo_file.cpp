@@ -352,7 +352,18 @@ Demonstrations ToDemonstrations(const DemoSet& demos) {
 }
 
 Demonstrations LoadDemonstrations(const std::filesystem::path& path, const Scene& scene) {
-  return ToDemonstrations(ReadDemoSet(path, scene));
+  Demonstrations out = ToDemonstrations(ReadDemoSet(path, scene));
+  // The file is in cm; the policy sees the scene's units. Lengths are the first 11 entries (g,
+  // the last, is 0 or 1). Untouched in cm, so the default's demonstrations stay bit for bit.
+  if (scene.task.observation_scale != kCm) {
+    const double factor = scene.task.observation_scale / kCm;
+    for (DemoEpisode& e : out.episodes) {
+      for (std::vector<double>& o : e.observations) {
+        for (size_t i = 0; i + 1 < o.size(); ++i) o[i] *= factor;
+      }
+    }
+  }
+  return out;
 }
 
 }  // namespace rb

@@ -13,6 +13,7 @@ add_library(rb_reports
   figures.cpp
   report.cpp
   report_tables.cpp
+  variants_table.cpp
   fake_runs.cpp
 )
 target_include_directories(rb_reports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -17,40 +17,68 @@ double Quantile(const std::vector<double>& sorted, double q) {
   return sorted[lo] + (h - lo) * (sorted[hi] - sorted[lo]);
 }
 
-}  // namespace
-
-Interval BootstrapMean(const std::vector<std::vector<double>>& groups,
-                       const BootstrapOptions& options) {
+void Check(const std::vector<std::vector<double>>& groups, const BootstrapOptions& options) {
   if (groups.empty()) throw Error("bootstrap: no groups");
   if (options.resamples < 1) throw Error("bootstrap: resamples must be >= 1");
   if (!(options.confidence > 0 && options.confidence < 1)) {
     throw Error("bootstrap: confidence must be in (0, 1)");
   }
+  for (const auto& g : groups) {
+    if (g.empty()) throw Error("bootstrap: empty group");
+  }
+}
+
+double MeanOfAll(const std::vector<std::vector<double>>& groups) {
   double sum = 0;
   size_t count = 0;
   for (const auto& g : groups) {
-    if (g.empty()) throw Error("bootstrap: empty group");
     for (double v : g) sum += v;
     count += g.size();
   }
-  Interval out;
-  out.estimate = sum / count;
+  return sum / count;
+}
+
+// One two-level resample's mean: groups with replacement, then values within each.
+double ResampledMean(const std::vector<std::vector<double>>& groups, SplitMix64& rng) {
+  double s = 0;
+  size_t n = 0;
+  for (size_t i = 0; i < groups.size(); ++i) {
+    const std::vector<double>& g = groups[rng.Below(groups.size())];
+    for (size_t j = 0; j < g.size(); ++j) s += g[rng.Below(g.size())];
+    n += g.size();
+  }
+  return s / n;
+}
+
+Interval FromResamples(double estimate, std::vector<double> values, const BootstrapOptions& options) {
+  std::sort(values.begin(), values.end());
+  return {estimate, Quantile(values, (1 - options.confidence) / 2),
+          Quantile(values, (1 + options.confidence) / 2)};
+}
+
+}  // namespace
+
+Interval BootstrapMean(const std::vector<std::vector<double>>& groups,
+                       const BootstrapOptions& options) {
+  Check(groups, options);
   SplitMix64 rng(options.seed);
   std::vector<double> means(options.resamples);
+  for (int r = 0; r < options.resamples; ++r) means[r] = ResampledMean(groups, rng);
+  return FromResamples(MeanOfAll(groups), std::move(means), options);
+}
+
+Interval BootstrapDifference(const std::vector<std::vector<double>>& a,
+                             const std::vector<std::vector<double>>& b,
+                             const BootstrapOptions& options) {
+  Check(a, options);
+  Check(b, options);
+  SplitMix64 rng(options.seed);
+  std::vector<double> differences(options.resamples);
   for (int r = 0; r < options.resamples; ++r) {
-    double s = 0;
-    size_t n = 0;
-    for (size_t i = 0; i < groups.size(); ++i) {
-      const std::vector<double>& g = groups[rng.Below(groups.size())];
-      for (size_t j = 0; j < g.size(); ++j) s += g[rng.Below(g.size())];
-      n += g.size();
-    }
-    means[r] = s / n;
+    const double ma = ResampledMean(a, rng);
+    differences[r] = ma - ResampledMean(b, rng);
   }
-  std::sort(means.begin(), means.end());
-  out.low = Quantile(means, (1 - options.confidence) / 2);
-  out.high = Quantile(means, (1 + options.confidence) / 2);
-  return out;
+  return FromResamples(MeanOfAll(a) - MeanOfAll(b), std::move(differences), options);
 }
 
 }  // namespace rb

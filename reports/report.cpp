@@ -160,6 +160,7 @@ void CopyRunInputs(const Context& c, const fs::path& out_dir) {
     if (fs::exists(to) && fs::equivalent(to, r.dir)) continue;  // reporting a copy into itself
     std::vector<fs::path> files = {"manifest.json", "config.yaml", "episodes.csv", "updates.csv"};
     for (const auto& [backend, e] : r.evaluations) files.push_back("evaluation-" + backend + ".json");
+    for (const auto& [backend, e] : r.validations) files.push_back("validation-" + backend + ".json");
     if (r.policy_field) files.push_back("policy_field.csv");
     if (fs::is_regular_file(r.dir / "timing.csv")) files.push_back("timing.csv");
     if (r.montage && framed.insert(r.algo).second) files.push_back(fs::path("frames") / "montage.png");
@@ -209,6 +210,9 @@ ReportSummary WriteReport(const fs::path& runs_dir, const fs::path& out_dir,
     WriteTable(*t, tables);
   }
   if (!field_table.rows.empty()) WriteTable(field_table, tables);
+  // Only a suite with variants has this table: every other report is as it was.
+  const Table variants = VariantsTable(c, curves);
+  if (!variants.rows.empty()) WriteTable(variants, tables);
 
   // index.html. No absolute paths in it: the same runs give the same page wherever they are.
   std::vector<HtmlSection> sections;
@@ -225,6 +229,7 @@ ReportSummary WriteReport(const fs::path& runs_dir, const fs::path& out_dir,
   sections.push_back({"Learning curves", lc + TableHtml(efficiency, "tables/") + TableHtml(training, "tables/")});
   sections.push_back({"Tumour exposure", hm + TableHtml(ate, "tables/") + TableHtml(grasp, "tables/") +
                                                 TableHtml(evaluations, "tables/")});
+  if (!variants.rows.empty()) sections.push_back({"Variants", TableHtml(variants, "tables/")});
   sections.push_back({"Backend comparison",
                       TableHtml(transfer, "tables/") + TableHtml(speed, "tables/") +
                           TableHtml(suite_time, "tables/")});

@@ -30,6 +30,20 @@ double Mean(const std::vector<double>& v) {
 
 }  // namespace
 
+std::string StepsCell(std::optional<double> steps, std::int64_t total) { return Steps(steps, total); }
+double MeanOf(const std::vector<double>& v) { return Mean(v); }
+
+std::optional<double> LateSuccessShare(const RunRecord& r) {
+  int late = 0, successes = 0;
+  for (const EpisodeRecord& e : r.episodes) {
+    if (static_cast<double>(e.step) <= 0.75 * static_cast<double>(r.steps)) continue;
+    ++late;
+    successes += r.Succeeded(e);
+  }
+  if (late == 0) return std::nullopt;
+  return static_cast<double>(successes) / late;
+}
+
 Table AteTable(const Context& c) {
   Table t;
   t.name = "ate";

@@ -3,6 +3,7 @@
 // public entry point is WriteReport (retractbench/reports/report.h).
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -41,5 +42,16 @@ Table TrainingTable(const Context& c);  // one row per run: training successes, 
 Table GraspTable(const Context& c);
 Table EvaluationsTable(const Context& c);  // one row per run and evaluation backend
 Table PolicyFieldTable(const Context& c);  // empty rows when no run has policy_field.csv
+// Variants side by side with their baselines, and the choice rule's outcome (docs/experiments.md);
+// empty rows when no run is a suite variant.
+Table VariantsTable(const Context& c, const Curves& curves);
+
+// Cell helpers shared by the tables: steps in millions ("1.24M") or thousands ("19.8k") for runs
+// under a million steps, "not reached" for none; the mean (NaN for no values).
+std::string StepsCell(std::optional<double> steps, std::int64_t total);
+double MeanOf(const std::vector<double>& v);
+// The share of a run's training episodes after 3/4 of its steps that succeeded (the training
+// table's "last quarter"); nullopt if it has none there.
+std::optional<double> LateSuccessShare(const RunRecord& r);
 
 }  // namespace rb

@@ -25,6 +25,15 @@ std::array<double, 2> SceneOutline::GridPoint(int ix, int iy) const {
           grid_y_mm[0] + fy * (grid_y_mm[1] - grid_y_mm[0])};
 }
 
+SceneOutline SceneOutline::ValidationOutline() const {
+  SceneOutline v = *this;
+  v.grid_x_mm = validation_x_mm;
+  v.grid_y_mm = validation_y_mm;
+  v.nx = validation_nx;
+  v.ny = validation_ny;
+  return v;
+}
+
 namespace {
 
 std::array<double, 2> Range(const YamlMap& m, const std::string& key) {
@@ -355,6 +364,13 @@ SceneOutline LoadSceneOutline(const fs::path& scene_file) {
   o.grid_y_mm = Range(grid, "y_range_mm");
   o.nx = grid.Integer("nx", 1, 100);
   o.ny = grid.Integer("ny", 1, 100);
+  if (auto v = scene.OptionalMap("validation_grid")) {
+    o.has_validation_grid = true;
+    o.validation_x_mm = Range(*v, "x_range_mm");
+    o.validation_y_mm = Range(*v, "y_range_mm");
+    o.validation_nx = v->Integer("nx", 1, 100);
+    o.validation_ny = v->Integer("ny", 1, 100);
+  }
   auto vector3 = [](const YamlMap& m, const std::string& key) {
     const std::vector<double> v = m.Numbers(key);
     if (v.size() != 3) throw Error(m.Where(key) + ": expected [x, y, z]");
@@ -405,6 +421,11 @@ RunRecord LoadRun(const fs::path& dir, const SceneOutline& outline) {
     throw Error(manifest_path.string() + ": key 'task': expected \"retraction\"");
   }
   run.algo = m.String("algo");
+  if (manifest.contains("variant")) {
+    run.variant_of = run.algo;
+    run.algo = m.String("variant");
+    if (manifest.contains("variant_changes")) run.variant_changes = m.String("variant_changes");
+  }
   run.backend = m.String("backend");
   run.seed = m.Integer("seed", 0);
   run.steps = m.Integer("steps", 1);
@@ -435,17 +456,24 @@ RunRecord LoadRun(const fs::path& dir, const SceneOutline& outline) {
   run.updates = ReadUpdates(dir / "updates.csv");
   for (const auto& entry : fs::directory_iterator(dir)) {
     const std::string file = entry.path().filename().string();
-    const std::string prefix = "evaluation-", suffix = ".json";
-    if (file.size() > prefix.size() + suffix.size() && file.starts_with(prefix) &&
-        file.ends_with(suffix)) {
-      EvaluationRecord e = ReadEvaluation(entry.path(), outline);
+    const std::string suffix = ".json";
+    for (const std::string prefix : {"evaluation-", "validation-"}) {
+      if (file.size() <= prefix.size() + suffix.size() || !file.starts_with(prefix) ||
+          !file.ends_with(suffix)) {
+        continue;
+      }
+      const bool validation = prefix == "validation-";
+      if (validation && !outline.has_validation_grid) {
+        throw Error(entry.path().string() + ": the scene has no validation_grid to read it against");
+      }
+      EvaluationRecord e = ReadEvaluation(entry.path(), validation ? outline.ValidationOutline() : outline);
       const std::string named =
           file.substr(prefix.size(), file.size() - prefix.size() - suffix.size());
       if (e.backend != named) {
         throw Error(entry.path().string() + ": key 'backend': \"" + e.backend +
                     "\" does not match the file name's \"" + named + "\"");
       }
-      run.evaluations.emplace(named, std::move(e));
+      (validation ? run.validations : run.evaluations).emplace(named, std::move(e));
     }
   }
   if (fs::is_regular_file(dir / "frames" / "montage.png")) run.montage = dir / "frames" / "montage.png";
@@ -456,7 +484,8 @@ RunRecord LoadRun(const fs::path& dir, const SceneOutline& outline) {
 
 std::vector<RunRecord> LoadRuns(const fs::path& runs_dir, const SceneOutline& outline) {
   if (!fs::is_directory(runs_dir)) throw Error(runs_dir.string() + ": not a directory");
-  const std::regex kRunName("[A-Za-z0-9_]+-[A-Za-z0-9_]+-seed[0-9]+");
+  // The middle part is an algorithm or a suite variant's name (which may hold '-').
+  const std::regex kRunName("[A-Za-z0-9_]+-[A-Za-z0-9_-]+-seed[0-9]+");
   std::vector<fs::path> dirs;
   for (const auto& entry : fs::directory_iterator(runs_dir)) {
     if (!entry.is_directory()) continue;

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <thread>
 
+#include "retractbench/common/error.h"
 #include "retractbench_build_info.h"  // generated: RETRACTBENCH_GIT_COMMIT, RETRACTBENCH_GIT_DIRTY
 
 namespace rb {
@@ -88,6 +89,28 @@ nlohmann::json MakeManifest(const ManifestInputs& in) {
           {"libraries", LibraryVersions()},
           {"machine", MachineDescription()},
           {"start_time", UtcNow()}};
+}
+
+nlohmann::json TaskOptionsJson(const Scene& scene) {
+  return {{"observation_scale", scene.task.observation_scale},
+          {"step_mm", scene.task.step * 1e3},
+          {"slip_strain", scene.task.slip_strain}};
+}
+
+void ApplyManifestTaskOptions(const nlohmann::json& manifest, const std::string& where, Scene* scene) {
+  if (!manifest.is_object() || !manifest.contains("task_options")) return;
+  const nlohmann::json& t = manifest["task_options"];
+  auto number = [&](const char* key, double lo, double hi) {
+    if (!t.is_object() || !t.contains(key) || !t[key].is_number() || !(t[key].get<double>() >= lo) ||
+        !(t[key].get<double>() <= hi)) {
+      throw Error(where + ": key 'task_options." + key + "': expected a number in [" +
+                  std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    }
+    return t[key].get<double>();
+  };
+  scene->task.observation_scale = number("observation_scale", 1, 1000);
+  scene->task.step = number("step_mm", 0.01, 10) * 1e-3;
+  scene->task.slip_strain = number("slip_strain", 0.01, 50);
 }
 
 }  // namespace rb

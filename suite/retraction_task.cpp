@@ -8,8 +8,6 @@
 namespace rb {
 namespace {
 
-constexpr double kStateScale = 100.0;  // state lengths in cm: O(1) inputs for the networks
-
 std::string Mm(const Eigen::Vector3d& p) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "(%.2f, %.2f, %.2f) mm", p.x() * 1e3, p.y() * 1e3, p.z() * 1e3);
@@ -58,14 +56,15 @@ TaskState RetractionTask::Reset(const Eigen::Vector3d& start) {
 TaskState TaskStateAt(const Scene& scene, const Eigen::Vector3d& tip, bool grasped) {
   const Eigen::Vector3d& q = scene.tumour.centre;
   const Eigen::Vector3d& pT = scene.target;
+  const double scale = scene.task.observation_scale;  // 100: cm, O(1) network inputs
   TaskState s;
   for (int i = 0; i < 3; ++i) {
-    s[i] = tip[i] * kStateScale;
-    s[3 + i] = q[i] * kStateScale;
-    s[6 + i] = pT[i] * kStateScale;
+    s[i] = tip[i] * scale;
+    s[3 + i] = q[i] * scale;
+    s[6 + i] = pT[i] * scale;
   }
-  s[9] = (tip - q).norm() * kStateScale;
-  s[10] = (tip - pT).norm() * kStateScale;
+  s[9] = (tip - q).norm() * scale;
+  s[10] = (tip - pT).norm() * scale;
   s[11] = grasped ? 1.0 : 0.0;
   return s;
 }

@@ -1,6 +1,10 @@
 #include "retractbench/suite/suite_config.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
+#include <cmath>
+#include <regex>
 #include <set>
 
 #include "retractbench/backends/tissue.h"
@@ -15,10 +19,100 @@ std::filesystem::path DataRelative(const std::string& p) {
   return path.is_absolute() ? path : DataDir() / path;
 }
 
+// A value in one line of YAML flow style, e.g. {normalize: true}, for a variant's `changes`.
+std::string Flow(const YAML::Node& node) {
+  YAML::Emitter out;
+  out << YAML::Flow << node;
+  return out.c_str();
+}
+
+// The `task:` map of a variant: each key checked like the scene file's own.
+SuiteTaskOptions ParseTaskOptions(const YamlMap& t) {
+  SuiteTaskOptions o;
+  if (t.Has("observation_units")) {
+    const std::string u = t.String("observation_units");
+    if (u == "m") o.observation_scale = 1.0;
+    else if (u == "cm") o.observation_scale = 100.0;
+    else if (u == "mm") o.observation_scale = 1000.0;
+    else throw Error(t.Where("observation_units") + ": expected m, cm or mm, got '" + u + "'");
+  }
+  if (t.Has("step_mm")) o.step = t.Number("step_mm", 0.01, 10) * 1e-3;
+  if (t.Has("slip_strain")) o.slip_strain = t.Number("slip_strain", 0.01, 50);
+  t.RejectUnknownKeys();
+  if (o.empty()) throw Error(t.Where("observation_units") + ": expected at least one of observation_units, step_mm, slip_strain");
+  return o;
+}
+
+// `variants:` entries, each a copy of a baseline (its preset and overrides) with its own changes.
+void ParseVariants(const YamlMap& vars, SuiteConfig* s) {
+  // Strict and simple: the name becomes part of folder names and report labels.
+  static const std::regex kName("[a-z0-9][a-z0-9_-]*");
+  const size_t baselines = s->algorithms.size();
+  for (const std::string& name : vars.Keys()) {
+    if (!std::regex_match(name, kName) || name.size() > 40) {
+      throw Error(vars.Where(name) + ": expected a variant name of lower-case letters, digits, '_' "
+                  "and '-', starting with a letter or digit, at most 40 characters");
+    }
+    if (name == "ppo" || name == "gail") {
+      throw Error(vars.Where(name) + ": '" + name + "' is an algorithm's name; name the variant by its change, e.g. " +
+                  name + "-normalize");
+    }
+    const YamlMap v = vars.Map(name);
+    const std::string base = v.String("algorithm");
+    const SuiteAlgorithm* of = nullptr;
+    std::string list;
+    for (size_t i = 0; i < baselines; ++i) {
+      if (s->algorithms[i].name == base) of = &s->algorithms[i];
+      list += (list.empty() ? "" : ", ") + s->algorithms[i].name;
+    }
+    if (!of) throw Error(v.Where("algorithm") + ": expected one of this suite's algorithms (" + list + "), got '" + base + "'");
+    SuiteAlgorithm alg = *of;
+    alg.name = name;
+    std::vector<std::string> changes;
+    if (auto overrides = v.OptionalMap("overrides")) {
+      if (overrides->Has("max_steps")) {
+        throw Error(overrides->Where("max_steps") + ": set the training length with the top-level 'steps'");
+      }
+      alg.options = ParseTrainOverrides(*overrides, alg.options);
+      alg.options.max_steps = s->steps;
+      if (base == "gail" && !alg.options.gail.enabled) {
+        throw Error(overrides->Where("reward_signals") + ": a variant of gail needs a gail reward signal");
+      }
+      changes.push_back("overrides " + Flow(overrides->node()));
+    }
+    if (v.Has("demos")) {
+      alg.demos_path = DataRelative(v.String("demos"));
+      if (!std::filesystem::is_regular_file(alg.demos_path)) {
+        throw Error(v.Where("demos") + ": no such file: " + alg.demos_path.string());
+      }
+      if (!alg.options.gail.enabled && !alg.options.behavioral_cloning.enabled) {
+        throw Error(v.Where("demos") + ": the variant's algorithm uses no demonstrations (no gail signal or behavioral_cloning)");
+      }
+      changes.push_back("demos " + v.String("demos"));
+    }
+    if (auto task = v.OptionalMap("task")) {
+      alg.task = ParseTaskOptions(*task);
+      changes.push_back("task " + Flow(task->node()));
+    }
+    v.RejectUnknownKeys();
+    if (changes.empty()) {
+      throw Error(vars.Where(name) + ": the variant changes nothing (expected overrides, demos or task)");
+    }
+    for (const std::string& c : changes) alg.changes += (alg.changes.empty() ? "" : "; ") + c;
+    s->algorithms.push_back(std::move(alg));
+  }
+}
+
 }  // namespace
 
+void SuiteTaskOptions::ApplyTo(Scene* scene) const {
+  if (observation_scale) scene->task.observation_scale = *observation_scale;
+  if (step) scene->task.step = *step;
+  if (slip_strain) scene->task.slip_strain = *slip_strain;
+}
+
 std::filesystem::path SuitePath(const std::string& preset_or_file) {
-  if (preset_or_file == "quick" || preset_or_file == "paper") {
+  if (preset_or_file == "quick" || preset_or_file == "paper" || preset_or_file == "screen") {
     return DataDir() / "suites" / (preset_or_file + ".yaml");
   }
   return preset_or_file;
@@ -63,13 +157,15 @@ SuiteConfig LoadSuite(const std::filesystem::path& path) {
     const YamlMap a = algos.Map(name);
     SuiteAlgorithm alg;
     alg.name = name;
+    alg.algorithm = name;
+    alg.demos_path = s.demos_path;
     alg.hyperparameters = DataRelative(a.String("hyperparameters"));
     alg.options = LoadTrainOptions(alg.hyperparameters);
     if (auto overrides = a.OptionalMap("overrides")) {
       if (overrides->Has("max_steps")) {
         throw Error(overrides->Where("max_steps") + ": set the training length with the top-level 'steps'");
       }
-      alg.options = ParseTrainOptions(*overrides, alg.options);
+      alg.options = ParseTrainOverrides(*overrides, alg.options);
     }
     alg.options.max_steps = s.steps;
     a.RejectUnknownKeys();
@@ -80,6 +176,7 @@ SuiteConfig LoadSuite(const std::filesystem::path& path) {
   }
   algos.RejectUnknownKeys();
   if (s.algorithms.empty()) throw Error(root.Where("algorithms") + ": expected ppo and/or gail");
+  if (auto vars = root.OptionalMap("variants")) ParseVariants(*vars, &s);
 
   if (auto ev = root.OptionalMap("evaluation")) {
     const std::vector<double> grid = ev->Has("grid") ? ev->Numbers("grid") : std::vector<double>{7, 7};
@@ -96,10 +193,36 @@ SuiteConfig LoadSuite(const std::filesystem::path& path) {
     s.evaluation.all_backends = on == "all";
     s.evaluation.greedy = ev->Boolean("greedy", false);
     s.evaluation.repetitions = ev->Integer("repetitions", 1, 100, 1);
+    s.evaluation.validation = ev->Boolean("validation", false);
     ev->RejectUnknownKeys();
   }
   root.RejectUnknownKeys();
-  s.LoadSuiteScene();  // validate the scene now, not in the middle of a run
+  // Validate the scene (and each variant's) now, not in the middle of a run.
+  const Scene scene = s.LoadSuiteScene();
+  for (const SuiteAlgorithm& a : s.algorithms) {
+    const Scene v = s.LoadSuiteScene(a);
+    if (v.task.slip_strain < v.task.tear_strain) {
+      throw Error(path.string() + ": variant '" + a.name + "': task.slip_strain must be >= the scene's tear_strain (" +
+                  std::to_string(v.task.tear_strain) + ")");
+    }
+  }
+  if (s.evaluation.validation) {
+    if (!scene.validation_grid) {
+      throw Error(root.Where("evaluation") + ": validation: true needs a validation_grid in the scene " +
+                  s.scene_path.string());
+    }
+    // Choosing on starts the evaluation grid also holds would defeat the point of validation.
+    for (const Eigen::Vector3d& v : scene.validation_grid->Points()) {
+      for (const Eigen::Vector3d& e : scene.evaluation_grid.Points()) {
+        if ((v - e).cwiseAbs().maxCoeff() < 1e-3) {
+          char buf[160];
+          std::snprintf(buf, sizeof buf, "(%.2f, %.2f, %.2f) mm", v.x() * 1e3, v.y() * 1e3, v.z() * 1e3);
+          throw Error(s.scene_path.string() + ": validation_grid start " + buf +
+                      " lies within 1 mm of an evaluation-grid start; expected disjoint sets");
+        }
+      }
+    }
+  }
   return s;
 }
 
@@ -109,6 +232,12 @@ std::vector<SuiteJob> SuiteConfig::Jobs() const {
     for (const SuiteAlgorithm& a : algorithms)
       for (std::uint64_t seed : seeds) jobs.push_back({b, a.name, seed});
   return jobs;
+}
+
+Scene SuiteConfig::LoadSuiteScene(const SuiteAlgorithm& algo) const {
+  Scene scene = LoadSuiteScene();
+  algo.task.ApplyTo(&scene);
+  return scene;
 }
 
 const SuiteAlgorithm& SuiteConfig::Algorithm(const std::string& name) const {

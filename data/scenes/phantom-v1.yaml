@@ -39,6 +39,13 @@ evaluation_grid:              # the paper's 49 starts above the fat
   nx: 7
   ny: 7
 
+validation_grid:              # starts for choosing among suite variants (docs/experiments.md):
+  x_range_mm: [-19.1666667, 39.1666667]  # the 6 x 6 midpoints of the evaluation grid's cells,
+  y_range_mm: [-25, 25]       # half a cell (5.8 mm in x, 5 mm in y) from every evaluation start
+  z_mm: 50
+  nx: 6
+  ny: 6
+
 workspace:                    # the PSM's reachable box; motion is clamped to it
   min_mm: [-60, -50, 0]
   max_mm: [80, 50, 90]

@@ -28,6 +28,9 @@ void AddPolicyFieldCommand(CLI::App& app);  // a trained policy's expected motio
 Scene SceneFromOption(const std::string& path);
 Parameters ParametersFromOption(const std::string& backend, const std::string& path);
 
+// `scene` with the task options (observation units, step, slip strain) a trained policy's run
+// folder records in its manifest, if `policy` is one, so it runs as it was trained.
+Scene SceneForPolicy(Scene scene, const std::string& policy);
 // A scripted policy by name, or a trained policy from a run folder.
 std::unique_ptr<TaskPolicy> MakePolicyFromOption(const std::string& policy, bool greedy);
 

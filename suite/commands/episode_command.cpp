@@ -8,6 +8,7 @@
 #include "retractbench/render/images.h"
 #include "retractbench/suite/episode.h"
 #include "retractbench/suite/exposure.h"
+#include "retractbench/suite/manifest.h"
 #include "retractbench/suite/retraction_environment.h"
 
 namespace rb {
@@ -31,6 +32,19 @@ Eigen::Vector3d ParseMillimetres(const std::string& text, const std::string& opt
 
 Scene SceneFromOption(const std::string& path) {
   return LoadScene(path.empty() ? DefaultScenePath() : std::filesystem::path(path));
+}
+
+Scene SceneForPolicy(Scene scene, const std::string& policy) {
+  const std::filesystem::path manifest = std::filesystem::path(policy) / "manifest.json";
+  if (!std::filesystem::is_directory(policy) || !std::filesystem::is_regular_file(manifest)) return scene;
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(ReadFile(manifest));
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(manifest.string() + ": malformed JSON: " + e.what());
+  }
+  ApplyManifestTaskOptions(j, manifest.string(), &scene);
+  return scene;
 }
 
 Parameters ParametersFromOption(const std::string& backend, const std::string& path) {
@@ -69,7 +83,7 @@ void AddEpisodeCommand(CLI::App& app) {
                   "Write one CSV row per step (tip in mm, gripper, reward, distances, strain) to FILE.csv");
   cmd->add_flag("--json", opt->json, "Print one JSON object on stdout");
   cmd->callback([opt] {
-    const Scene scene = SceneFromOption(opt->scene);
+    const Scene scene = SceneForPolicy(SceneFromOption(opt->scene), opt->policy);
     const Eigen::Vector3d start = ParseMillimetres(opt->start, "--start");
     auto policy = MakePolicyFromOption(opt->policy, opt->greedy);
     const Parameters params = ParametersFromOption(opt->backend, opt->params);

@@ -7,6 +7,7 @@
 #include "retractbench/common/error.h"
 #include "retractbench/suite/evaluation.h"
 #include "retractbench/suite/exposure.h"
+#include "retractbench/suite/manifest.h"
 
 namespace rb {
 
@@ -41,6 +42,7 @@ void AddEvalCommand(CLI::App& app) {
     const std::string backend =
         opt->backend.empty() ? manifest.value("backend", std::string("bullet")) : opt->backend;
     Scene scene = LoadScene(DefaultScenePath());
+    ApplyManifestTaskOptions(manifest, manifest_path.string(), &scene);
     if (!opt->grid.empty()) {
       int nx = 0, ny = 0;
       char x = 0;

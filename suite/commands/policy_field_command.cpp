@@ -35,7 +35,7 @@ void AddPolicyFieldCommand(CLI::App& app) {
   cmd->add_flag("!--no-render", opt->render, "Write the gnuplot script and data, do not run gnuplot");
   cmd->add_flag("--json", opt->json, "Print one JSON object on stdout");
   cmd->callback([opt] {
-    const Scene scene = SceneFromOption(opt->scene);
+    const Scene scene = SceneForPolicy(SceneFromOption(opt->scene), opt->run);
     const Policy policy = Policy::Load(opt->run);
     PolicyFieldOptions o;
     o.y = opt->y_mm * 1e-3;

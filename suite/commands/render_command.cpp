@@ -26,7 +26,7 @@ void AddRenderCommand(CLI::App& app) {
   cmd->add_option("--seed", opt->seed, "Seed of the random policy")->capture_default_str();
   cmd->add_option("--out", opt->out, "Output folder")->capture_default_str();
   cmd->callback([opt] {
-    const Scene scene = SceneFromOption(opt->scene);
+    const Scene scene = SceneForPolicy(SceneFromOption(opt->scene), opt->policy);
     const Eigen::Vector3d start = ParseMillimetres(opt->start, "--start");
     auto policy = MakePolicyFromOption(opt->policy, false);
     RetractionTask task(scene, MakeBackend(opt->backend, scene,

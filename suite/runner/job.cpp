@@ -32,8 +32,8 @@ JobOutcome RunJob(const SuiteConfig& suite, const SuiteJob& job,
   }
   const auto t0 = std::chrono::steady_clock::now();
   const std::filesystem::path dir = JobDir(runs_dir, job);
-  const Scene scene = suite.LoadSuiteScene();
   const SuiteAlgorithm& algo = suite.Algorithm(job.algo);
+  const Scene scene = suite.LoadSuiteScene(algo);
   TrainOptions options = algo.options;
   options.seed = job.seed;
 
@@ -43,12 +43,18 @@ JobOutcome RunJob(const SuiteConfig& suite, const SuiteJob& job,
   if (std::filesystem::exists(manifest_path)) {
     manifest = nlohmann::json::parse(ReadFile(manifest_path));
   } else {
-    manifest = MakeManifest({"suite", "retraction", job.algo, job.backend, job.seed,
+    manifest = MakeManifest({"suite", "retraction", algo.algorithm, job.backend, job.seed,
                              static_cast<long long>(options.max_steps)});
     manifest["suite"] = suite.name;
     manifest["suite_file"] = suite.source.string();
     manifest["hyperparameters_file"] = algo.hyperparameters.string();
-    manifest["demos"] = options.gail.enabled ? suite.demos_path.string() : "";
+    manifest["demos"] = options.gail.enabled ? algo.demos_path.string() : "";
+    // Only a variant's manifest has these keys, so a baseline's is as it always was.
+    if (algo.is_variant()) {
+      manifest["variant"] = algo.name;
+      manifest["variant_changes"] = algo.changes;
+    }
+    if (!algo.task.empty()) manifest["task_options"] = TaskOptionsJson(scene);
     // The episode cap (the suite's episode_steps or the scene's), so a report of copied run
     // folders normalises returns and tells successes from truncations without being told.
     manifest["max_episode_steps"] = scene.task.max_steps;
@@ -58,7 +64,7 @@ JobOutcome RunJob(const SuiteConfig& suite, const SuiteJob& job,
   RetractionEnvironment env(std::make_unique<RetractionTask>(scene, MakeBackend(job.backend, scene)));
   std::optional<Demonstrations> demos;
   if (options.gail.enabled || options.behavioral_cloning.enabled) {
-    demos = LoadDemonstrations(suite.demos_path, scene);
+    demos = LoadDemonstrations(algo.demos_path, scene);
   }
   const TrainResult trained = Train(options, env, demos ? &*demos : nullptr, dir);
   out.final_mean_return = trained.final_mean_return;
@@ -69,28 +75,41 @@ JobOutcome RunJob(const SuiteConfig& suite, const SuiteJob& job,
 
   // Evaluation: one file per backend, so a killed job redoes only what is missing.
   Renderer renderer(scene);
-  const std::vector<std::string> on =
-      suite.evaluation.all_backends ? suite.backends : std::vector<std::string>{job.backend};
-  for (const std::string& backend : on) {
-    const auto file = dir / ("evaluation-" + backend + ".json");
-    if (std::filesystem::exists(file)) continue;
+  // `grid_scene`'s evaluation_grid holds the starts; sampling seeds start at `seed_base`.
+  auto evaluate = [&](const Scene& grid_scene, const std::string& backend, std::uint64_t seed_base,
+                      const std::filesystem::path& file) {
+    if (std::filesystem::exists(file)) return;
     NetworkPolicy policy(Policy::Load(dir), suite.evaluation.greedy);
-    RetractionTask task(scene, MakeBackend(backend, scene));
+    RetractionTask task(grid_scene, MakeBackend(backend, grid_scene));
     task.set_exposure_function(RasterExposure(renderer));
     nlohmann::json reps = nlohmann::json::array();
     GridEvaluation first;
     for (int r = 0; r < suite.evaluation.repetitions; ++r) {
       // Sampling seeds differ per repetition and never coincide with training seeds' streams.
-      const GridEvaluation e = EvaluateGrid(task, policy, 1'000'003ULL * (job.seed + 1) + 1000ULL * r);
+      const GridEvaluation e = EvaluateGrid(task, policy, seed_base + 1000ULL * r);
       if (r == 0) first = e;
       if (r > 0) reps.push_back(ToJson(e));
     }
     nlohmann::json j = ToJson(first);
     j["train_backend"] = job.backend;
-    j["algo"] = job.algo;
+    j["algo"] = algo.algorithm;
     j["seed"] = job.seed;
+    if (algo.is_variant()) j["variant"] = algo.name;
     if (!reps.empty()) j["repetitions"] = reps;
     WriteFileAtomic(file, j.dump(2) + "\n");
+  };
+  // Validation first, on the training backend only: variants are chosen on it
+  // (docs/experiments.md). Its sampling seeds sit half-way between two training seeds' blocks.
+  if (suite.evaluation.validation) {
+    Scene validation = scene;
+    validation.evaluation_grid = *scene.validation_grid;
+    evaluate(validation, job.backend, 1'000'003ULL * (job.seed + 1) + 500'000ULL,
+             dir / ("validation-" + job.backend + ".json"));
+  }
+  const std::vector<std::string> on =
+      suite.evaluation.all_backends ? suite.backends : std::vector<std::string>{job.backend};
+  for (const std::string& backend : on) {
+    evaluate(scene, backend, 1'000'003ULL * (job.seed + 1), dir / ("evaluation-" + backend + ".json"));
   }
   // The paper's Fig. 3 for this policy, from the start the paper's figure suggests.
   if (!std::filesystem::exists(dir / "frames" / "montage.png")) {

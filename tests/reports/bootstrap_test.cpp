@@ -63,5 +63,31 @@ TEST(Bootstrap, RefusesEmptyInput) {
   EXPECT_THROW(BootstrapMean({{1.0}}, bad), Error);
 }
 
+TEST(Bootstrap, DifferenceOfTwoMeans) {
+  BootstrapOptions o;
+  o.resamples = 4000;
+  // Constant samples: the difference is exact.
+  const Interval exact = BootstrapDifference({{0.8, 0.8}, {0.8, 0.8}}, {{0.2, 0.2, 0.2}}, o);
+  EXPECT_NEAR(exact.estimate, 0.6, 1e-12);
+  EXPECT_NEAR(exact.low, 0.6, 1e-12);
+  EXPECT_NEAR(exact.high, 0.6, 1e-12);
+  // A sample against itself: estimate 0, an interval around it from resampling the two apart.
+  const std::vector<std::vector<double>> a = {{0, 1, 1, 0}, {1, 1, 1, 0}, {0, 0, 0, 1}};
+  const Interval same = BootstrapDifference(a, a, o);
+  EXPECT_DOUBLE_EQ(same.estimate, 0);
+  EXPECT_LT(same.low, -0.1);
+  EXPECT_GT(same.high, 0.1);
+  // Wider than either mean's own interval, as a difference of two independent means is.
+  const Interval one = BootstrapMean(a, o);
+  EXPECT_GT(same.high - same.low, one.high - one.low);
+  // Deterministic, and the order of the arguments flips the sign.
+  const Interval again = BootstrapDifference(a, a, o);
+  EXPECT_EQ(same.low, again.low);
+  const Interval ab = BootstrapDifference(a, {{0.5}}, o), ba = BootstrapDifference({{0.5}}, a, o);
+  EXPECT_NEAR(ab.estimate, -ba.estimate, 1e-12);
+  EXPECT_THROW(BootstrapDifference(a, {}, o), Error);
+  EXPECT_THROW(BootstrapDifference({{}}, a, o), Error);
+}
+
 }  // namespace
 }  // namespace rb

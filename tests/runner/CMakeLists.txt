@@ -11,3 +11,9 @@ add_test(NAME suite_killed_and_resumed_matches_uninterrupted
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:retractbench>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(suite_killed_and_resumed_matches_uninterrupted PROPERTIES TIMEOUT 600)
+
+# A suite with variants and validation: folders, manifests, the report's table, kill and resume.
+add_test(NAME suite_variants_run_and_resume
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/variants_resume_test.sh $<TARGET_FILE:retractbench>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(suite_variants_run_and_resume PROPERTIES TIMEOUT 600)

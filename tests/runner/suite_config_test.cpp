@@ -79,5 +79,176 @@ TEST(SuiteConfig, BadSuitesAreRefusedWithFileLineAndKey) {
   EXPECT_NE(bad.find("evaluation.greedy"), std::string::npos) << bad;
 }
 
+
+// The quick preset with a `variants:` section (and, optionally, validation) appended.
+std::string WithVariants(const std::string& variants, bool validation = false) {
+  std::string q = Quick();
+  if (validation) q = Edit(q, "  repetitions: 1", "  repetitions: 1\n  validation: true");
+  return q + "variants:\n" + variants;
+}
+
+SuiteConfig LoadText(const std::string& yaml) {
+  const auto path = std::filesystem::temp_directory_path() / "rb_suite_variants_test.yaml";
+  WriteFileAtomic(path, yaml);
+  return LoadSuite(path);
+}
+
+TEST(SuiteVariants, EachVariantIsItsBaselinePlusItsChanges) {
+  const SuiteConfig s = LoadText(WithVariants(
+      "  gail-normalize: {algorithm: gail, overrides: {normalize: true}}\n"
+      "  gail-gp-100: {algorithm: gail, overrides: {reward_signals: {gail: {gradient_penalty: 100}}}}\n"
+      "  gail-d-lr-linear: {algorithm: gail, overrides: {reward_signals: {gail: {learning_rate_schedule: linear}}}}\n"
+      "  ppo-units-m:\n"
+      "    algorithm: ppo\n"
+      "    task: {observation_units: m, step_mm: 1.0, slip_strain: 8}\n"
+      "  ppo-gamma-0_995: {algorithm: ppo, overrides: {gamma: 0.995, learning_rate_schedule: constant}}\n"
+      "  gail-demos-10: {algorithm: gail, demos: demos/expert-35-first10.csv}\n"));
+  ASSERT_EQ(s.algorithms.size(), 8u);
+  const SuiteAlgorithm& base = s.Algorithm("gail");
+  EXPECT_FALSE(base.is_variant());
+  EXPECT_TRUE(base.changes.empty());
+
+  const SuiteAlgorithm& n = s.Algorithm("gail-normalize");
+  EXPECT_TRUE(n.is_variant());
+  EXPECT_EQ(n.algorithm, "gail");
+  EXPECT_TRUE(n.options.normalize);
+  EXPECT_FALSE(base.options.normalize);
+  EXPECT_EQ(n.options.buffer_size, 2048);  // the baseline's own overrides are kept
+  EXPECT_EQ(n.options.max_steps, s.steps);
+  EXPECT_EQ(n.changes, "overrides {normalize: true}");
+
+  // A reward-signal override changes only what it names: extrinsic and the strengths stay.
+  const SuiteAlgorithm& gp = s.Algorithm("gail-gp-100");
+  EXPECT_DOUBLE_EQ(gp.options.gail.gradient_penalty, 100);
+  EXPECT_DOUBLE_EQ(base.options.gail.gradient_penalty, 10);
+  EXPECT_TRUE(gp.options.extrinsic.enabled);
+  EXPECT_DOUBLE_EQ(gp.options.extrinsic.strength, 0.2);
+  EXPECT_DOUBLE_EQ(gp.options.gail.strength, 0.8);
+  EXPECT_TRUE(s.Algorithm("gail-d-lr-linear").options.gail.linear_schedule);
+  EXPECT_FALSE(base.options.gail.linear_schedule);
+
+  const SuiteAlgorithm& g = s.Algorithm("ppo-gamma-0_995");
+  EXPECT_DOUBLE_EQ(g.options.extrinsic.gamma, 0.995);
+  EXPECT_FALSE(g.options.linear_schedule);
+  EXPECT_DOUBLE_EQ(s.Algorithm("ppo").options.extrinsic.gamma, 0.99);
+
+  // Task options reach the variant's scene only.
+  const Scene units = s.LoadSuiteScene(s.Algorithm("ppo-units-m"));
+  EXPECT_DOUBLE_EQ(units.task.observation_scale, 1.0);
+  EXPECT_DOUBLE_EQ(units.task.step, 1e-3);
+  EXPECT_DOUBLE_EQ(units.task.slip_strain, 8);
+  EXPECT_EQ(units.task.max_steps, s.episode_steps);
+  const Scene plain = s.LoadSuiteScene(s.Algorithm("ppo"));
+  EXPECT_DOUBLE_EQ(plain.task.observation_scale, 100.0);
+  EXPECT_DOUBLE_EQ(plain.task.step, 0.5e-3);
+
+  EXPECT_EQ(s.Algorithm("gail-demos-10").demos_path.filename(), "expert-35-first10.csv");
+  EXPECT_EQ(base.demos_path, s.demos_path);
+}
+
+TEST(SuiteVariants, JobsKeepTheBaselinesIndicesAndNameFoldersByVariant) {
+  const SuiteConfig plain = LoadSuite(SuitePath("quick"));
+  const SuiteConfig s = LoadText(WithVariants("  ppo-normalize: {algorithm: ppo, overrides: {normalize: true}}\n"));
+  // Backend-major, then the baselines and the variants, then seeds.
+  std::vector<std::string> names;
+  for (const SuiteJob& j : s.Jobs()) names.push_back(j.name());
+  EXPECT_EQ(names, (std::vector<std::string>{
+                       "bullet-ppo-seed0", "bullet-ppo-seed1", "bullet-gail-seed0", "bullet-gail-seed1",
+                       "bullet-ppo-normalize-seed0", "bullet-ppo-normalize-seed1", "simbody-ppo-seed0",
+                       "simbody-ppo-seed1", "simbody-gail-seed0", "simbody-gail-seed1",
+                       "simbody-ppo-normalize-seed0", "simbody-ppo-normalize-seed1"}));
+  EXPECT_EQ(plain.Jobs().size(), 8u);
+  EXPECT_EQ(plain.Jobs()[7].name(), "simbody-gail-seed1");
+}
+
+TEST(SuiteVariants, BadVariantsAreRefusedWithTheirKey) {
+  auto error = [](const std::string& variants, bool validation = false) {
+    return ErrorOf(WithVariants(variants, validation));
+  };
+  for (const char* name : {"Gail-normalize", "-gail", "gail.normalize", "gail normalize", "gail/x"}) {
+    const std::string e = error(std::string("  \"") + name + "\": {algorithm: gail, overrides: {normalize: true}}\n");
+    EXPECT_NE(e.find("expected a variant name"), std::string::npos) << name << ": " << e;
+  }
+  EXPECT_NE(error("  " + std::string(41, 'a') + ": {algorithm: gail, overrides: {normalize: true}}\n")
+                .find("at most 40"),
+            std::string::npos);
+  EXPECT_NE(error("  ppo: {algorithm: ppo, overrides: {normalize: true}}\n").find("an algorithm's name"),
+            std::string::npos);
+  EXPECT_NE(error("  sac-x: {algorithm: sac, overrides: {normalize: true}}\n").find("this suite's algorithms (ppo, gail)"),
+            std::string::npos);
+  EXPECT_NE(error("  gail-x: {overrides: {normalize: true}}\n").find("variants.gail-x.algorithm"),
+            std::string::npos);
+  EXPECT_NE(error("  gail-x: {algorithm: gail}\n").find("changes nothing"), std::string::npos);
+  EXPECT_NE(error("  gail-x: {algorithm: gail, colour: red}\n").find("unknown key 'variants.gail-x.colour'"),
+            std::string::npos);
+  EXPECT_NE(error("  gail-x: {algorithm: gail, overrides: {max_steps: 5}}\n").find("top-level 'steps'"),
+            std::string::npos);
+  EXPECT_NE(error("  gail-x: {algorithm: gail, overrides: {normalise: true}}\n").find("unknown key"),
+            std::string::npos);
+  EXPECT_NE(error("  gail-x: {algorithm: gail, overrides: {beta: -1}}\n").find("beta"), std::string::npos);
+  EXPECT_NE(error("  gail-x: {algorithm: gail, overrides: {reward_signals: {gail: {learning_rate_schedule: cosine}}}}\n")
+                .find("expected one of constant, linear"),
+            std::string::npos);
+  EXPECT_NE(error("  gail-x: {algorithm: gail, task: {observation_units: inch}}\n").find("expected m, cm or mm"),
+            std::string::npos);
+  EXPECT_NE(error("  gail-x: {algorithm: gail, task: {step_mm: 50}}\n").find("task.step_mm"), std::string::npos);
+  EXPECT_NE(error("  gail-x: {algorithm: gail, task: {tip_speed: 2}}\n").find("unknown key"), std::string::npos);
+  EXPECT_NE(error("  gail-x: {algorithm: gail, task: {}}\n").find("at least one of observation_units"),
+            std::string::npos);
+  EXPECT_NE(error("  ppo-x: {algorithm: ppo, task: {slip_strain: 0.5}}\n").find("tear_strain"), std::string::npos);
+  EXPECT_NE(error("  gail-x: {algorithm: gail, demos: demos/none.csv}\n").find("no such file"), std::string::npos);
+  EXPECT_NE(error("  ppo-x: {algorithm: ppo, demos: demos/expert-35.csv}\n").find("uses no demonstrations"),
+            std::string::npos);
+  const std::string e = error("  gail-x: {algorithm: gail, overrides: {normalize: 3}}\n");
+  EXPECT_NE(e.find("rb_suite_test.yaml:"), std::string::npos) << e;
+}
+
+TEST(SuiteVariants, ValidationNeedsAGridDisjointFromTheEvaluationGrid) {
+  const SuiteConfig s = LoadText(WithVariants("  ppo-x: {algorithm: ppo, overrides: {normalize: true}}\n", true));
+  EXPECT_TRUE(s.evaluation.validation);
+  const Scene scene = s.LoadSuiteScene();
+  ASSERT_TRUE(scene.validation_grid.has_value());
+  EXPECT_EQ(scene.validation_grid->Points().size(), 36u);
+  EXPECT_FALSE(LoadSuite(SuitePath("quick")).evaluation.validation);
+
+  // A scene without a validation grid, and one whose grid shares a start with the evaluation's.
+  const std::string scene_text = ReadFile(DefaultScenePath());
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string block = scene_text.substr(scene_text.find("validation_grid:"));
+  const std::string without = Edit(scene_text, block.substr(0, block.find("\n\n") + 2), "");
+  WriteFileAtomic(dir / "rb_no_validation.yaml", without);
+  WriteFileAtomic(dir / "rb_overlapping_validation.yaml",
+                  Edit(Edit(scene_text, "x_range_mm: [-19.1666667, 39.1666667]", "x_range_mm: [-25, 45]"),
+                       "y_range_mm: [-25, 25]", "y_range_mm: [-30, 30]"));  // shares (-25, -30) mm
+  const std::string q = WithVariants("  ppo-x: {algorithm: ppo, overrides: {normalize: true}}\n", true);
+  EXPECT_NE(ErrorOf(Edit(q, "scene: scenes/phantom-v1.yaml", "scene: " + (dir / "rb_no_validation.yaml").string()))
+                .find("needs a validation_grid"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Edit(q, "scene: scenes/phantom-v1.yaml",
+                         "scene: " + (dir / "rb_overlapping_validation.yaml").string()))
+                .find("expected disjoint sets"),
+            std::string::npos);
+  // Without validation, the same scene is fine.
+  EXPECT_EQ(ErrorOf(Edit(Quick(), "scene: scenes/phantom-v1.yaml",
+                         "scene: " + (dir / "rb_no_validation.yaml").string())),
+            "");
+}
+
+TEST(SuiteVariants, ScreenPresetIsOneBackendThreeSeedsWithValidation) {
+  const SuiteConfig s = LoadSuite(SuitePath("screen"));
+  EXPECT_EQ(s.backends, (std::vector<std::string>{"bullet"}));
+  EXPECT_EQ(s.seeds.size(), 3u);
+  EXPECT_GE(s.steps, 1'500'000);
+  EXPECT_LE(s.steps, 2'000'000);
+  EXPECT_TRUE(s.evaluation.validation);
+  EXPECT_FALSE(s.evaluation.all_backends);
+  int variants = 0;
+  for (const SuiteAlgorithm& a : s.algorithms) variants += a.is_variant();
+  EXPECT_GE(variants, 10);
+  EXPECT_EQ(s.Jobs().size(), 3 * s.algorithms.size());
+  EXPECT_TRUE(s.Algorithm("gail-normalize").options.normalize);
+  EXPECT_DOUBLE_EQ(s.LoadSuiteScene(s.Algorithm("gail-units-m")).task.observation_scale, 1.0);
+}
+
 }  // namespace
 }  // namespace rb

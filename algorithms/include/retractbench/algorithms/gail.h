@@ -41,9 +41,10 @@ class Discriminator {
   double Loss(const Eigen::MatrixXd& expert, const Eigen::MatrixXd& policy,
               const Eigen::MatrixXd& alpha, Eigen::VectorXd* grad,
               DiscriminatorStats* stats) const;
-  // One Adam step; alpha ~ U(0, 1) per element from `rng`.
+  // One Adam step at `learning_rate` (the trainer applies the options' schedule); alpha ~ U(0, 1)
+  // per element from `rng`.
   DiscriminatorStats Update(const Eigen::MatrixXd& expert, const Eigen::MatrixXd& policy,
-                            Rng& rng);
+                            Rng& rng, double learning_rate);
 
   bool has_updated() const { return has_updated_; }
   void set_has_updated(bool v) { has_updated_ = v; }

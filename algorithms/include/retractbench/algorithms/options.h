@@ -23,7 +23,10 @@ struct GailOptions {
   double gamma = 0.99;
   std::string demo_path;        // kept for the CLI; Train() takes Demonstrations in memory
   bool use_actions = false;     // discriminator input obs (+ one-hot actions + done)
-  double learning_rate = 3e-4;  // discriminator Adam, constant
+  double learning_rate = 3e-4;  // discriminator Adam
+  // Not in ML-Agents (its discriminator learning rate is constant): linear decays it like the
+  // policy's, from learning_rate to 1e-10 over max_steps, a weaker discriminator late in training.
+  bool linear_schedule = false;  // learning_rate_schedule: constant (ML-Agents) | linear
   int hidden_units = 128;       // TF discriminator: 2 x 128 Swish (gail/model.py h_size)
   int num_layers = 2;
   double gradient_penalty = 10.0;  // hard-coded in ML-Agents
@@ -87,6 +90,14 @@ struct TrainOptions {
 // keep `defaults`.
 TrainOptions ParseTrainOptions(const YamlMap& yaml, const TrainOptions& defaults);
 TrainOptions ParseTrainOptions(const YamlMap& yaml);
+// How a `reward_signals` map combines with the options it is parsed over. kReplace (a
+// hyperparameter file): the listed signals are the set, an absent one is off, a listed one starts
+// from ML-Agents' strength 1. kMerge (a suite's overrides): a listed signal's keys change the
+// base's, e.g. {gail: {gradient_penalty: 100}} keeps extrinsic and GAIL's strength as they were.
+enum class SignalMerge { kReplace, kMerge };
+TrainOptions ParseTrainOptions(const YamlMap& yaml, const TrainOptions& defaults, SignalMerge merge);
+// Overrides of a suite file over its preset: ParseTrainOptions(yaml, base, SignalMerge::kMerge).
+TrainOptions ParseTrainOverrides(const YamlMap& yaml, const TrainOptions& base);
 TrainOptions LoadTrainOptions(const std::filesystem::path& path, const TrainOptions& defaults);
 TrainOptions LoadTrainOptions(const std::filesystem::path& path);
 // The resolved options as YAML in the same layout (written into run folders).

@@ -71,6 +71,7 @@ class PpoTrainer {
   Rng& rng() { return rng_; }
   Policy MakePolicy() const;
   double Schedule(double initial, double final_value) const;  // linear decay by step()
+  double LinearDecay(double initial, double final_value) const;  // Schedule's, unconditionally
 
   // Everything needed to continue bit-identically, including the partly filled buffer.
   void Save(CheckpointWriter& w) const;

@@ -5,6 +5,7 @@
 // and key for anything missing, malformed or out of range.
 #include <Eigen/Core>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,9 @@ struct TaskConstants {
   int max_steps = 2500;
   double tear_strain = 0.5;           // dimensionless (length / rest length - 1)
   double slip_strain = 1.5;           // dimensionless
+  // Units of the state's lengths per metre: 100 = cm, the shipped default (O(1) network inputs).
+  // Not a scene-file key: a suite variant's `observation_units` sets it (docs/suite.md).
+  double observation_scale = 100.0;
 };
 
 // The tumour-exposure (TE) metric's image settings (docs/exposure.md). HSV is OpenCV's 8-bit
@@ -93,6 +97,9 @@ struct Scene {
   Camera camera;
   Box training_starts;
   StartGrid evaluation_grid;
+  // Optional starts for choosing among variants without reading the evaluation grid
+  // (docs/experiments.md); a suite checks that they are disjoint from its evaluation grid.
+  std::optional<StartGrid> validation_grid;
   Box workspace;
   TaskConstants task;
   ExposureSettings exposure;

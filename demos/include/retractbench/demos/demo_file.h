@@ -69,6 +69,8 @@ DemoSet ParseDemoSet(const std::string& text, const std::string& source, const S
 // (ML-Agents' mapping, BranchIndexOfBeta in suite/retraction_environment.h: 0 -> no move,
 // 1 -> -1, 2 -> +1).
 Demonstrations ToDemonstrations(const DemoSet& demos);
+// ReadDemoSet then ToDemonstrations, with the state lengths converted from the file's cm to the
+// scene's observation units (scene.task.observation_scale).
 Demonstrations LoadDemonstrations(const std::filesystem::path& path, const Scene& scene);
 
 }  // namespace rb

@@ -23,5 +23,11 @@ struct Interval {
 // differs between standard libraries. Throws rb::Error for no groups or an empty group.
 Interval BootstrapMean(const std::vector<std::vector<double>>& groups,
                        const BootstrapOptions& options);
+// The same for the difference of two such means, mean(a) - mean(b) (a variant against its
+// baseline): each resample draws a and b independently as above (they are separate trainings)
+// and takes the difference; the interval is its quantiles. Throws as BootstrapMean.
+Interval BootstrapDifference(const std::vector<std::vector<double>>& a,
+                             const std::vector<std::vector<double>>& b,
+                             const BootstrapOptions& options);
 
 }  // namespace rb

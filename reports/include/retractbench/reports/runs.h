@@ -25,11 +25,18 @@ struct SceneOutline {
   std::array<double, 3> tumour_centre_mm{15, 0, 26}, target_mm{-20, 0, 65};
   double tumour_radius_mm = 7;
 
+  // The scene's validation_grid, if it has one (validation-<backend>.json follow it).
+  bool has_validation_grid = false;
+  std::array<double, 2> validation_x_mm{}, validation_y_mm{};
+  int validation_nx = 0, validation_ny = 0;
+
   // Start position of grid cell (ix, iy), the order of per_start: index iy * nx + ix.
   std::array<double, 2> GridPoint(int ix, int iy) const;
+  // This outline with the validation grid as its grid (for reading validation files).
+  SceneOutline ValidationOutline() const;
 };
-// Reads the `fat:`, `evaluation_grid:`, `kidney:`, `tumour:`, `target_mm` and `task: max_steps`
-// keys of a scene file (other keys are ignored).
+// Reads the `fat:`, `evaluation_grid:`, `validation_grid:` (optional), `kidney:`, `tumour:`,
+// `target_mm` and `task: max_steps` keys of a scene file (other keys are ignored).
 SceneOutline LoadSceneOutline(const std::filesystem::path& scene_file);
 
 struct EpisodeRecord {
@@ -79,7 +86,10 @@ PolicyFieldRecord ReadPolicyField(const std::filesystem::path& path);
 struct RunRecord {
   std::string name;  // the folder's name, e.g. "bullet-ppo-seed1"
   std::filesystem::path dir;
+  // algo: the report's label, the manifest's algo or, for a suite variant, its variant name.
   std::string algo, backend;
+  std::string variant_of;       // a variant's algorithm (the manifest's algo); empty otherwise
+  std::string variant_changes;  // a variant's manifest variant_changes
   std::int64_t seed = 0, steps = 0;
   std::string start_time, end_time;  // ISO 8601 UTC as in the manifest; end empty if absent
   std::string machine;  // the manifest's machine.cpu and .cores, e.g. "AMD EPYC, 2 cores"
@@ -88,6 +98,7 @@ struct RunRecord {
   std::vector<EpisodeRecord> episodes;
   std::vector<UpdateRecord> updates;
   std::map<std::string, EvaluationRecord> evaluations;  // by evaluation backend
+  std::map<std::string, EvaluationRecord> validations;  // validation-<backend>.json, if any
   std::optional<std::filesystem::path> montage;         // frames/montage.png if present
   std::optional<PolicyFieldRecord> policy_field;        // policy_field.csv if present
   // From timing.csv if present: wall seconds and steps of training between each session's start

@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "retractbench/backends/scene.h"
+
 namespace rb {
 
 struct ManifestInputs {
@@ -26,5 +28,12 @@ nlohmann::json MachineDescription();
 nlohmann::json MakeManifest(const ManifestInputs& inputs);
 // Now, as "2026-12-13T10:42:36Z".
 std::string UtcNow();
+
+// The task options a suite variant may change, as its manifest's "task_options" records them:
+// {"observation_scale": state units per metre, "step_mm": ..., "slip_strain": ...}.
+nlohmann::json TaskOptionsJson(const Scene& scene);
+// Applies a manifest's "task_options", if it has them, so that a policy trained with them runs
+// (eval, episode, policy-field) as it was trained; throws rb::Error naming `where` if malformed.
+void ApplyManifestTaskOptions(const nlohmann::json& manifest, const std::string& where, Scene* scene);
 
 }  // namespace rb

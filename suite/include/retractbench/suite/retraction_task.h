@@ -1,6 +1,7 @@
 #pragma once
 // The retraction MDP of Pore et al. (ISMR 2021), Sec. III-IV, on any tissue backend:
-//   state  (12): p_t (3), q (3), p_T (3), |p_t - q|, |p_t - p_T|, g_t      [lengths in cm]
+//   state  (12): p_t (3), q (3), p_T (3), |p_t - q|, |p_t - p_T|, g_t      [lengths in cm, or
+//          the units of scene.task.observation_scale]
 //   action (3 branches): beta in {-1, 0, +1} per axis; the tip moves beta * step (0.5 mm)
 //   grasp: automatic when the tip comes within grasp_distance (2 mm) of the fat's upper surface;
 //          the fat nodes within capture_radius (4 mm) of the grasp point then follow the tip

@@ -2,8 +2,9 @@
 // A benchmark suite: which backends, algorithms (with ML-Agents hyperparameters), seeds and
 // steps to train, on which demonstrations, evaluated how. Read from YAML (data/suites/*.yaml;
 // docs/suite.md); every key is checked and unknown keys are refused with file, line and key.
-// Each (backend, algorithm, seed) is one job with its own run folder.
+// Each (backend, algorithm or variant, seed) is one job with its own run folder.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,10 +13,26 @@
 
 namespace rb {
 
+// A variant's task options (`task:` of a variant); unset keeps the scene's.
+struct SuiteTaskOptions {
+  std::optional<double> observation_scale;  // observation_units: m | cm | mm (1, 100, 1000 per m)
+  std::optional<double> step;               // step_mm: tip motion per action unit [m]
+  std::optional<double> slip_strain;        // slip_strain: the grasp slips above this strain
+  bool empty() const { return !observation_scale && !step && !slip_strain; }
+  void ApplyTo(Scene* scene) const;
+};
+
+// A baseline algorithm (`algorithms:`) or a variant of one (`variants:`). Jobs, run folders and
+// report rows are named by `name`.
 struct SuiteAlgorithm {
-  std::string name;                        // "ppo" | "gail" (the folder and report label)
+  std::string name;                        // "ppo" | "gail" | a variant's name
+  std::string algorithm;                   // "ppo" | "gail": the baseline it is (a variant) of
   std::filesystem::path hyperparameters;   // the preset file the options came from
-  TrainOptions options;                    // preset + overrides + steps
+  TrainOptions options;                    // preset + overrides (+ a variant's) + steps
+  std::filesystem::path demos_path;        // the suite's demonstrations, or the variant's own
+  SuiteTaskOptions task;                   // a variant's task options
+  std::string changes;                     // a variant's changes in one line; empty for a baseline
+  bool is_variant() const { return name != algorithm; }
 };
 
 struct SuiteEvaluation {
@@ -23,10 +40,13 @@ struct SuiteEvaluation {
   bool all_backends = true;   // evaluate on every backend (the transfer matrix), else training only
   bool greedy = false;        // ML-Agents samples at inference; greedy is an option
   int repetitions = 1;        // episodes per start (different sampling seeds)
+  // Also evaluate every policy on the scene's validation_grid, on its training backend
+  // (validation-<backend>.json), to choose variants without the evaluation grid.
+  bool validation = false;
 };
 
 struct SuiteJob {
-  std::string backend, algo;
+  std::string backend, algo;  // algo: a SuiteAlgorithm's name (a baseline or a variant)
   std::uint64_t seed = 0;
   std::string name() const { return backend + "-" + algo + "-seed" + std::to_string(seed); }
 };
@@ -37,7 +57,7 @@ struct SuiteConfig {
   std::filesystem::path scene_path;
   std::filesystem::path demos_path;        // for GAIL (and BC)
   std::vector<std::string> backends;
-  std::vector<SuiteAlgorithm> algorithms;
+  std::vector<SuiteAlgorithm> algorithms;  // the baselines, then the variants, in file order
   std::vector<std::uint64_t> seeds;
   long long steps = 0;                     // environment steps per training (max_steps)
   int episode_steps = 0;                   // overrides the scene's max_steps if > 0
@@ -48,11 +68,13 @@ struct SuiteConfig {
   const SuiteAlgorithm& Algorithm(const std::string& name) const;
   // The scene with the suite's episode length and evaluation grid applied.
   Scene LoadSuiteScene() const;
+  // ... and the task options of `algo` (a baseline's scene is LoadSuiteScene()'s).
+  Scene LoadSuiteScene(const SuiteAlgorithm& algo) const;
 };
 
 // Reads a suite file; relative paths inside it are relative to the data directory.
 SuiteConfig LoadSuite(const std::filesystem::path& path);
-// "quick" | "paper" -> data/suites/<name>.yaml; any other value is taken as a file path.
+// "quick" | "paper" | "screen" -> data/suites/<name>.yaml; any other value is a file path.
 std::filesystem::path SuitePath(const std::string& preset_or_file);
 
 }  // namespace rb

@@ -1,0 +1,204 @@
+// The report's handling of suite variants: run folders named by variant, validation files,
+// the variants table and its choice rule (docs/experiments.md).
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "retractbench/common/atomic_file.h"
+#include "retractbench/common/error.h"
+#include "retractbench/reports/fake_runs.h"
+#include "retractbench/reports/report.h"
+#include "retractbench/reports/tables.h"
+#include "test_dir.h"
+
+namespace rb {
+namespace {
+namespace fs = std::filesystem;
+
+// A validation-<backend>.json over phantom-v1's 6 x 6 validation grid, every start with TE `te`
+// (0: no success).
+std::string ValidationJson(const std::string& backend, double te) {
+  nlohmann::json per = nlohmann::json::array();
+  for (int iy = 0; iy < 6; ++iy) {
+    for (int ix = 0; ix < 6; ++ix) {
+      const double x = -19.1666667 + ix * (39.1666667 + 19.1666667) / 5, y = -25 + iy * 10.0;
+      per.push_back({{"start_mm", {x, y, 50}}, {"success", te > 0}, {"tear", false}, {"steps", 100},
+                     {"grasp_to_tumour_mm", nullptr},
+                     {"exposure", te > 0 ? nlohmann::json(te) : nlohmann::json(nullptr)}});
+    }
+  }
+  return nlohmann::json{{"backend", backend}, {"success_rate", te > 0 ? 1.0 : 0.0}, {"tear_rate", 0.0},
+                        {"per_start", per}}
+             .dump(2);
+}
+
+// Copies each seed of <backend>-<algo> to <backend>-<variant>, marked as a variant in its manifest.
+void AddVariant(const fs::path& runs, const std::string& backend, const std::string& algo,
+                const std::string& variant, int seeds) {
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const std::string suffix = "-seed" + std::to_string(seed);
+    const fs::path to = runs / (backend + "-" + variant + suffix);
+    fs::copy(runs / (backend + "-" + algo + suffix), to, fs::copy_options::recursive);
+    nlohmann::json m = nlohmann::json::parse(ReadFile(to / "manifest.json"));
+    m["variant"] = variant;
+    m["variant_changes"] = "overrides {normalize: true}";
+    WriteFileAtomic(to / "manifest.json", m.dump(2));
+  }
+}
+
+// Sets every episode's length (2500: never succeeded; less: succeeded) of a run.
+void SetEpisodeLengths(const fs::path& run, int length) {
+  std::string out = "step,episode,return,length,reward_extrinsic,reward_gail\n";
+  for (int i = 1; i <= 40; ++i) {
+    out += std::to_string(i * 5000) + "," + std::to_string(i) + ",-100," + std::to_string(length) + ",-100,0\n";
+  }
+  WriteFileAtomic(run / "episodes.csv", out);
+}
+
+struct Fixture {
+  TestDir dir;
+  fs::path runs;
+  Fixture() : runs(dir.path() / "runs") {
+    FakeRunsOptions f;
+    f.backends = {"bullet"};
+    f.seeds = 2;
+    f.steps = 200000;
+    f.frames = false;
+    f.policy_fields = false;
+    WriteFakeRuns(runs, f);
+  }
+  Table Report(ReportOptions o = {}) const {
+    o.gnuplot.render = false;
+    o.bootstrap.resamples = 2000;
+    o.copy_runs = true;
+    WriteReport(runs, dir.path() / "report", o);
+    return ParseCsv(ReadFile(dir.path() / "report/tables/variants.csv"), "variants.csv");
+  }
+};
+
+TEST(VariantsReport, VariantsSitBesideTheirBaselineAndTheRuleChoosesOnValidation) {
+  Fixture f;
+  AddVariant(f.runs, "bullet", "gail", "gail-better", 2);
+  AddVariant(f.runs, "bullet", "gail", "gail-same", 2);
+  for (int seed = 1; seed <= 2; ++seed) {
+    const std::string s = "-seed" + std::to_string(seed);
+    WriteFileAtomic(f.runs / ("bullet-gail" + s) / "validation-bullet.json", ValidationJson("bullet", 0.2));
+    WriteFileAtomic(f.runs / ("bullet-gail-same" + s) / "validation-bullet.json", ValidationJson("bullet", 0.2));
+    WriteFileAtomic(f.runs / ("bullet-gail-better" + s) / "validation-bullet.json", ValidationJson("bullet", 0.8));
+  }
+  const Table t = f.Report();
+  ASSERT_EQ(t.columns.size(), 13u);
+  EXPECT_EQ(t.columns[5], "Validation ATE [95% CI]");
+  // PPO has no variants: no rows. GAIL, then its variants by name.
+  ASSERT_EQ(t.rows.size(), 3u);
+  EXPECT_EQ(t.rows[0][1], "gail");
+  EXPECT_EQ(t.rows[0][2], "");
+  EXPECT_EQ(t.rows[0][5], "0.200 [0.200, 0.200]");
+  EXPECT_EQ(t.rows[0][6], "");
+  EXPECT_EQ(t.rows[1][1], "gail-better");
+  EXPECT_EQ(t.rows[1][2], "gail");
+  EXPECT_EQ(t.rows[1][3], "overrides {normalize: true}");
+  EXPECT_EQ(t.rows[1][4], "2");
+  EXPECT_EQ(t.rows[1][5], "0.800 [0.800, 0.800]");
+  EXPECT_EQ(t.rows[1][6], "0.600 [0.600, 0.600]");
+  // The same evaluation files as the baseline: the ATE is the baseline's, the difference 0.
+  EXPECT_EQ(t.rows[1][7], t.rows[0][7]);
+  EXPECT_EQ(t.rows[1][8].substr(0, 5), "0.000");
+  EXPECT_EQ(t.rows[1][12], "chosen (validation)");
+  EXPECT_EQ(t.rows[2][1], "gail-same");
+  EXPECT_EQ(t.rows[2][6], "0.000 [0.000, 0.000]");
+  EXPECT_EQ(t.rows[2][12], "");
+  EXPECT_EQ(t.rows[0][12], "");
+
+  // The other tables and the curves carry the variants as algorithms of their own.
+  const fs::path out = f.dir.path() / "report";
+  EXPECT_TRUE(fs::is_regular_file(out / "figures/learning_curves-bullet-gail-better.csv"));
+  const Table runs = ParseCsv(ReadFile(out / "tables/runs.csv"), "runs.csv");
+  EXPECT_EQ(runs.rows.size(), 8u);
+  const Table ate = ParseCsv(ReadFile(out / "tables/ate.csv"), "ate.csv");
+  ASSERT_EQ(ate.rows.size(), 4u);
+  EXPECT_EQ(ate.rows[0][1], "ppo");
+  EXPECT_EQ(ate.rows[3][1], "gail-same");
+  EXPECT_EQ(ate.rows[3][6], "");  // no paper value for a variant
+  EXPECT_NE(ReadFile(out / "index.html").find("id=\"variants\""), std::string::npos);
+  // --copy-runs copies the validation files, and the copy rebuilds the same table.
+  EXPECT_TRUE(fs::is_regular_file(out / "runs/bullet-gail-better-seed1/validation-bullet.json"));
+  ReportOptions o;
+  o.gnuplot.render = false;
+  o.bootstrap.resamples = 2000;
+  WriteReport(out / "runs", f.dir.path() / "again", o);
+  EXPECT_EQ(ReadFile(f.dir.path() / "again/tables/variants.csv"), ReadFile(out / "tables/variants.csv"));
+}
+
+TEST(VariantsReport, WithoutAValidationWinnerTrainingDecidesOrTheBaselineIsKept) {
+  Fixture f;
+  AddVariant(f.runs, "bullet", "ppo", "ppo-succeeds", 2);
+  AddVariant(f.runs, "bullet", "ppo", "ppo-same", 2);
+  for (int seed = 1; seed <= 2; ++seed) {
+    const std::string s = "-seed" + std::to_string(seed);
+    for (const char* run : {"bullet-ppo", "bullet-ppo-succeeds", "bullet-ppo-same"}) {
+      WriteFileAtomic(f.runs / (run + s) / "validation-bullet.json", ValidationJson("bullet", 0));
+      SetEpisodeLengths(f.runs / (run + s), std::string(run) == "bullet-ppo-succeeds" ? 300 : 2500);
+    }
+  }
+  Table t = f.Report();
+  ASSERT_EQ(t.rows.size(), 3u);
+  EXPECT_EQ(t.rows[0][1], "ppo");
+  EXPECT_EQ(t.rows[0][9], "0.000 (0.00, 0.00)");
+  EXPECT_EQ(t.rows[1][1], "ppo-same");
+  EXPECT_EQ(t.rows[1][12], "");
+  EXPECT_EQ(t.rows[2][1], "ppo-succeeds");
+  EXPECT_EQ(t.rows[2][6], "0.000 [0.000, 0.000]");
+  EXPECT_EQ(t.rows[2][9], "1.000 (1.00, 1.00)");
+  EXPECT_EQ(t.rows[2][12], "chosen (training)");
+
+  // Without the succeeding variant nothing beats the baseline: it is kept.
+  fs::remove_all(f.runs / "bullet-ppo-succeeds-seed1");
+  fs::remove_all(f.runs / "bullet-ppo-succeeds-seed2");
+  fs::remove_all(f.dir.path() / "report");
+  t = f.Report();
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_EQ(t.rows[0][12], "kept");
+  EXPECT_EQ(t.rows[1][12], "");
+}
+
+TEST(VariantsReport, NoVariantsNoTableAndBadValidationFilesAreRefused) {
+  Fixture f;
+  ReportOptions o;
+  o.gnuplot.render = false;
+  o.bootstrap.resamples = 200;
+  WriteReport(f.runs, f.dir.path() / "plain", o);
+  EXPECT_FALSE(fs::exists(f.dir.path() / "plain/tables/variants.csv"));
+  EXPECT_EQ(ReadFile(f.dir.path() / "plain/index.html").find("Variants"), std::string::npos);
+
+  // A run folder named like a variant's run but without a manifest is an error, as for any run.
+  fs::create_directories(f.runs / "bullet-gail-x-seed1");
+  EXPECT_THROW(WriteReport(f.runs, f.dir.path() / "r", o), Error);
+  fs::remove_all(f.runs / "bullet-gail-x-seed1");
+
+  // A validation file with the evaluation grid's starts, not the validation grid's.
+  const fs::path run = f.runs / "bullet-gail-seed1";
+  WriteFileAtomic(run / "validation-bullet.json", ReadFile(run / "evaluation-bullet.json"));
+  try {
+    WriteReport(f.runs, f.dir.path() / "r", o);
+    ADD_FAILURE() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("validation-bullet.json: key 'per_start': expected an array of 36"),
+              std::string::npos)
+        << e.what();
+  }
+  // ... and one against a scene without a validation grid.
+  WriteFileAtomic(run / "validation-bullet.json", ValidationJson("bullet", 0.5));
+  std::string scene = ReadFile("data/scenes/phantom-v1.yaml");
+  scene = scene.substr(0, scene.find("validation_grid:")) + scene.substr(scene.find("workspace:"));
+  WriteFileAtomic(f.dir.path() / "scene.yaml", scene);
+  o.scene = f.dir.path() / "scene.yaml";
+  try {
+    WriteReport(f.runs, f.dir.path() / "r", o);
+    ADD_FAILURE() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no validation_grid"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace rb
