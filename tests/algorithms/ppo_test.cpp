@@ -94,6 +94,33 @@ TEST(PpoTrainer, SignalRewardsAreScaledAndGailWaitsForItsFirstUpdate) {
   EXPECT_GT(s[1], 0.0);  // -log(1 - D) > 0
 }
 
+TEST(PpoTrainer, ALinearDiscriminatorScheduleDecaysItsLearningRate) {
+  Rng rng(1);
+  const Demonstrations demos = ScriptedCartPoleDemos(2, rng);
+  // The GAIL reward of one trajectory after one update, with the policy's schedule constant so
+  // that only the discriminator's rate differs.
+  auto reward_after_update = [&](bool linear, std::int64_t max_steps) {
+    TrainOptions o = Small();
+    o.linear_schedule = false;
+    o.max_steps = max_steps;
+    o.gail.enabled = true;
+    o.gail.hidden_units = 8;
+    o.gail.linear_schedule = linear;
+    PpoTrainer t(o, 4, {2}, &demos);
+    t.ProcessTrajectory(MakeTrajectory(17, false));
+    t.Update();
+    return t.ProcessTrajectory(MakeTrajectory(5, false))[1];
+  };
+  const double constant = reward_after_update(false, 17);
+  // At max_steps the linear rate has decayed to 1e-10: the update barely moves the discriminator.
+  const double decayed = reward_after_update(true, 17);
+  // Early in a long run it is still almost the constant rate.
+  const double early = reward_after_update(true, 1'000'000'000);
+  EXPECT_GT(std::abs(decayed - constant), 1e-4);
+  EXPECT_NEAR(early, constant, 1e-6 * std::abs(constant));
+  EXPECT_EQ(reward_after_update(false, 1'000'000'000), constant);  // constant: max_steps is irrelevant
+}
+
 TEST(Options, PresetsLoad) {
   const std::filesystem::path data = std::filesystem::path("data");
   for (const char* p : {"cartpole-ppo", "acrobot-ppo", "cartpole-gail"}) {
@@ -148,6 +175,46 @@ TEST(Options, BadYamlIsRefusedWithTheKey) {
   ExpectRefused("batch_size: 100\nbuffer_size: 50\n", "batch_size");
   ExpectRefused("advantage_normalization: sometimes\n", "advantage_normalization");
   ExpectRefused("max_steps: 1.5\n", "max_steps");
+}
+
+TEST(Options, DiscriminatorScheduleIsConstantByDefaultAndWrittenOnlyWhenLinear) {
+  const std::string mix = "reward_signals:\n  extrinsic: {strength: 0.2}\n  gail: {strength: 0.8}\n";
+  const TrainOptions constant = ParseTrainOptions(YamlMap::Parse(mix, "<test>"));
+  EXPECT_FALSE(constant.gail.linear_schedule);
+  // The config.yaml of a run with ML-Agents' constant rate has no such key, as before it existed.
+  EXPECT_EQ(TrainOptionsToYaml(constant).find("    learning_rate_schedule"), std::string::npos);
+  const TrainOptions linear = ParseTrainOptions(YamlMap::Parse(
+      "reward_signals:\n  extrinsic: {strength: 0.2}\n  gail: {strength: 0.8, learning_rate_schedule: linear}\n",
+      "<test>"));
+  EXPECT_TRUE(linear.gail.linear_schedule);
+  const std::string yaml = TrainOptionsToYaml(linear);
+  EXPECT_NE(yaml.find("    learning_rate_schedule: linear\n"), std::string::npos);
+  // What is written reads back the same.
+  EXPECT_EQ(TrainOptionsToYaml(ParseTrainOptions(YamlMap::Parse(yaml, "config.yaml"))), yaml);
+  ExpectRefused("reward_signals:\n  gail: {learning_rate_schedule: cosine}\n", "expected one of constant, linear");
+}
+
+TEST(Options, OverridesMergeRewardSignalsAHyperparameterFileReplacesThem) {
+  const TrainOptions base = ParseTrainOptions(YamlMap::Parse(
+      "reward_signals:\n  extrinsic: {strength: 0.2, gamma: 0.99}\n  gail: {strength: 0.8, gamma: 0.9}\n", "<base>"));
+  const YamlMap gp = YamlMap::Parse("reward_signals:\n  gail: {gradient_penalty: 100}\n", "<override>");
+  const TrainOptions merged = ParseTrainOverrides(gp, base);
+  EXPECT_DOUBLE_EQ(merged.gail.gradient_penalty, 100);
+  EXPECT_TRUE(merged.extrinsic.enabled);
+  EXPECT_DOUBLE_EQ(merged.extrinsic.strength, 0.2);
+  EXPECT_DOUBLE_EQ(merged.gail.strength, 0.8);
+  EXPECT_DOUBLE_EQ(merged.gail.gamma, 0.9);  // no gamma given: each signal keeps its own
+  const TrainOptions replaced = ParseTrainOptions(YamlMap::Parse("reward_signals:\n  gail: {gradient_penalty: 100}\n", "<f>"), base);
+  EXPECT_FALSE(replaced.extrinsic.enabled);
+  // A top-level gamma sets every signal's, merging or not.
+  const TrainOptions gamma = ParseTrainOverrides(YamlMap::Parse("gamma: 0.995\n", "<override>"), base);
+  EXPECT_DOUBLE_EQ(gamma.extrinsic.gamma, 0.995);
+  EXPECT_DOUBLE_EQ(gamma.gail.gamma, 0.995);
+  // A plain override without signals or gamma changes only its key.
+  const TrainOptions n = ParseTrainOverrides(YamlMap::Parse("normalize: true\n", "<override>"), base);
+  EXPECT_TRUE(n.normalize);
+  EXPECT_EQ(TrainOptionsToYaml(ParseTrainOverrides(YamlMap::Parse("normalize: false\n", "<o>"), base)),
+            TrainOptionsToYaml(base));
 }
 
 }  // namespace

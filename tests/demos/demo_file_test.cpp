@@ -168,5 +168,21 @@ TEST(DemoFileTest, DemonstrationsUseTheMlAgentsBranchMapping) {
   }
 }
 
+TEST(DemoFileTest, DemonstrationsComeInTheScenesObservationUnits) {
+  Scene scene = LoadScene(DefaultScenePath());
+  const auto path = std::filesystem::path("data/demos/expert-35-first10.csv");
+  const Demonstrations cm = LoadDemonstrations(path, scene);
+  scene.task.observation_scale = 1.0;  // metres
+  const Demonstrations m = LoadDemonstrations(path, scene);
+  ASSERT_EQ(cm.episodes.size(), 10u);
+  ASSERT_EQ(m.episodes.size(), 10u);
+  const auto& a = cm.episodes[3].observations[5];
+  const auto& b = m.episodes[3].observations[5];
+  for (int i = 0; i < 11; ++i) EXPECT_DOUBLE_EQ(b[i], a[i] / 100) << i;
+  EXPECT_EQ(b[11], a[11]);  // g is not a length
+  // In cm they are the file's values, and the states the task computes.
+  EXPECT_NEAR(a[3], 1.5, 1e-9);  // q_x = 15 mm
+}
+
 }  // namespace
 }  // namespace rb
