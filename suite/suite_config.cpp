@@ -3,7 +3,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <cmath>
 #include <regex>
 #include <set>
 
@@ -75,8 +74,11 @@ void ParseVariants(const YamlMap& vars, SuiteConfig* s) {
       }
       alg.options = ParseTrainOverrides(*overrides, alg.options);
       alg.options.max_steps = s->steps;
-      if (base == "gail" && !alg.options.gail.enabled) {
-        throw Error(overrides->Where("reward_signals") + ": a variant of gail needs a gail reward signal");
+      // Overrides merge, so they cannot drop a signal; adding GAIL to ppo would make a GAIL run
+      // labelled ppo.
+      if (alg.options.gail.enabled != of->options.gail.enabled) {
+        throw Error(overrides->Where("reward_signals") + ": a variant of " + base +
+                    " cannot add a gail signal (make it a variant of gail)");
       }
       changes.push_back("overrides " + Flow(overrides->node()));
     }

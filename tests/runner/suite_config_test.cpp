@@ -186,6 +186,9 @@ TEST(SuiteVariants, BadVariantsAreRefusedWithTheirKey) {
   EXPECT_NE(error("  gail-x: {algorithm: gail, overrides: {normalise: true}}\n").find("unknown key"),
             std::string::npos);
   EXPECT_NE(error("  gail-x: {algorithm: gail, overrides: {beta: -1}}\n").find("beta"), std::string::npos);
+  EXPECT_NE(error("  ppo-x: {algorithm: ppo, overrides: {reward_signals: {gail: {strength: 0.5}}}}\n")
+                .find("cannot add a gail signal"),
+            std::string::npos);
   EXPECT_NE(error("  gail-x: {algorithm: gail, overrides: {reward_signals: {gail: {learning_rate_schedule: cosine}}}}\n")
                 .find("expected one of constant, linear"),
             std::string::npos);
