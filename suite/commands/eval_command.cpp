@@ -8,6 +8,7 @@
 #include "retractbench/suite/exposure.h"
 #include "retractbench/suite/external_policy.h"
 #include "retractbench/suite/external_run.h"
+#include "retractbench/suite/manifest.h"
 
 namespace rb {
 
@@ -93,6 +94,7 @@ void AddEvalCommand(CLI::App& app) {
     const std::string backend =
         opt->backend.empty() ? manifest.value("backend", std::string("bullet")) : opt->backend;
     Scene scene = LoadScene(DefaultScenePath());
+    ApplyManifestTaskOptions(manifest, manifest_path.string(), &scene);
     if (!opt->grid.empty()) SetEvaluationGrid(scene, opt->grid, "--grid");
     auto policy = MakePolicyFromOption(run.string(), opt->greedy);
     RetractionTask task(scene, MakeBackend(backend, scene));
