@@ -1,8 +1,10 @@
 #include "retractbench/backends/parameters.h"
 
+#include <charconv>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
+#include <string_view>
 
 #include "retractbench/common/error.h"
 #include "retractbench/common/yaml_map.h"
@@ -75,8 +77,12 @@ std::string Parameters::ToYaml(const std::string& backend, const std::string& pr
       << "provenance: \"" << provenance << "\"\n"
       << "parameters:\n";
   for (const ParameterSpec& s : specs_) {
-    out << "  " << s.name << ": " << std::setprecision(10) << values_.at(s.name)
-        << "    # " << s.unit << ", [" << s.lower << ", " << s.upper << "]"
+    // The shortest decimal that parses back to the same double: a written fit replays exactly
+    // (with 10 significant digits a fit reported at 3.460 mm replayed at 3.494 mm).
+    char value[32];
+    const auto written = std::to_chars(value, value + sizeof value, values_.at(s.name));
+    out << "  " << s.name << ": " << std::string_view(value, written.ptr - value)
+        << std::setprecision(10) << "    # " << s.unit << ", [" << s.lower << ", " << s.upper << "]"
         << (s.calibrated ? ", calibrated" : "") << ": " << s.meaning << "\n";
   }
   return out.str();
