@@ -10,6 +10,7 @@ add_library(rb_backends
   parameters.cpp
   registry.cpp
   bullet/bullet_tissue.cpp
+  bullet/xpbd_sheet.cpp
 )
 
 # The Simbody backend is compiled as C++17: Simbody 3.7's index types (SimTK_DEFINE_UNIQUE_INDEX_TYPE)

@@ -168,13 +168,17 @@ double AddBendingForces(const std::vector<BendingHinge>& hinges, double rigidity
   return energy;
 }
 
+Eigen::Vector3d HingeNormal(const BendingHinge& h, const std::vector<Eigen::Vector3d>& x) {
+  const Eigen::Vector3d m = (x[h.xr] - x[h.xl]).cross(x[h.yu] - x[h.yd]);
+  return m / HingeNormalLength(h, m);
+}
+
 void HingeNormals(const std::vector<BendingHinge>& hinges, const std::vector<Eigen::Vector3d>& x,
                   std::vector<Eigen::Vector3d>* normals) {
   normals->resize(hinges.size());
   for (size_t i = 0; i < hinges.size(); ++i) {
-    const BendingHinge& h = hinges[i];
-    const Eigen::Vector3d m = (x[h.xr] - x[h.xl]).cross(x[h.yu] - x[h.yd]);
-    (*normals)[i] = m / HingeNormalLength(h, m);
+    // Hinges at the same node are consecutive and share its normal.
+    (*normals)[i] = i > 0 && hinges[i].b == hinges[i - 1].b ? (*normals)[i - 1] : HingeNormal(hinges[i], x);
   }
 }
 

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <functional>
 
+#include "bullet/xpbd_sheet.h"
 #include "retractbench/backends/sheet_elasticity.h"
 #include "retractbench/common/error.h"
 
@@ -35,8 +36,10 @@ std::vector<ParameterSpec> BulletParameterSpecs() {
       {"nodes_y", "1", 5, 101, 21, false, true, "lattice nodes along the flap's y extent"},
       {"step_s", "s", 1e-3, 0.1, 1.0 / 60, false, false, "simulated time per environment step"},
       {"substeps", "1", 1, 20, 1, false, true, "Bullet steps per environment step"},
-      {"xpbd_iterations", "1", 1, 200, 16, false, true,
-       "Gauss-Seidel sweeps per step (alternating direction) of membrane, bending and contacts"},
+      {"xpbd_substeps", "1", 1, 200, 8, false, true,
+       "XPBD substeps per Bullet step (Macklin et al. 2019); contacts are found once per Bullet step"},
+      {"xpbd_iterations", "1", 1, 200, 1, false, true,
+       "Gauss-Seidel sweeps per XPBD substep (alternating direction) of membrane, bending and contacts"},
       {"margin_mm", "mm", 0.1, 5.0, 2.0, false, false,
        "soft-body collision margin: half the 3 mm flap plus 0.5 mm"},
       {"sdf_voxel_mm", "mm", 0.5, 10.0, 2.0, false, false, "sparse signed-distance voxel size"},
@@ -47,12 +50,15 @@ std::vector<ParameterSpec> BulletParameterSpecs() {
 namespace {
 
 // The classic world with its soft-rigid collision detection replaced by the same node-vs-distance-
-// field test (btSoftColliders::CollideSDF_RS, Bullet's SDF_RS model) run over the nodes in index
-// order and the colliders in a fixed order. Two reasons:
+// field test (btSoftBody::checkContact, the test of Bullet's SDF_RS model) run over the nodes in
+// index order and the colliders in a fixed order. Three reasons:
 //  * determinism: Bullet walks the flap's node tree to find contacts, and that tree's shape
 //    depends on the body's history; contacts are solved sequentially, so a restored body (fresh
 //    tree) would drift from the original in the last bits;
-//  * speed: an analytic bound skips the distance-field lookup for nodes that cannot touch.
+//  * speed: an analytic bound skips the distance-field lookup for nodes that cannot touch, and
+//    the contacts go straight to our solve instead of into Bullet's RContacts (whose impulse
+//    matrices and Jacobian buffers, unused by our solve, cost 18% of a step);
+//  * pinned and grasped nodes need none (our solve moves only dynamic nodes).
 // Otherwise this is btSoftRigidDynamicsWorld::internalSingleStepSimulation; the flap is added
 // with a collision mask of 0 so that Bullet's broadphase makes no soft-rigid pairs of its own.
 class OrderedSoftRigidWorld final : public btSoftRigidDynamicsWorld {
@@ -61,13 +67,19 @@ class OrderedSoftRigidWorld final : public btSoftRigidDynamicsWorld {
     btRigidBody* body;
     std::function<bool(const btVector3&)> may_touch;  // false only if certainly out of reach
   };
+  struct Contact {
+    int node = 0;
+    btSoftBody::sCti cti;  // normal out of the collider; plane normal . x + offset = 0
+  };
   using btSoftRigidDynamicsWorld::btSoftRigidDynamicsWorld;
   void AddCollider(Collider c) { colliders_.push_back(std::move(c)); }
   // Contacts are made for nodes within this distance (m) of a collider's surface (the body's
   // own margin only sets where the solve puts the contact plane).
   void SetDetectionMargin(double m) { detection_margin_ = m; }
-  // Replaces Bullet's constraint solve of each soft body; runs after the contacts are found.
-  void SetSolver(std::function<void(btSoftBody*, btScalar)> f) { solve_ = std::move(f); }
+  // Replaces Bullet's constraint solve of each soft body; runs after the contacts are found,
+  // with them.
+  using Solver = std::function<void(btSoftBody*, const std::vector<Contact>&, btScalar)>;
+  void SetSolver(Solver f) { solve_ = std::move(f); }
 
  protected:
   void internalSingleStepSimulation(btScalar dt) override {
@@ -79,25 +91,21 @@ class OrderedSoftRigidWorld final : public btSoftRigidDynamicsWorld {
     btDiscreteDynamicsWorld::internalSingleStepSimulation(dt);  // predicts motion, clears contacts
     for (int b = 0; b < getSoftBodyArray().size(); ++b) {
       btSoftBody* body = getSoftBodyArray()[b];
-      const btScalar margin = detection_margin_;
+      contacts_.clear();
       for (const Collider& c : colliders_) {
         const btCollisionObjectWrapper wrap(nullptr, c.body->getCollisionShape(), c.body,
                                             c.body->getWorldTransform(), -1, -1);
-        btSoftColliders::CollideSDF_RS collide;
-        collide.psb = body;
-        collide.m_colObj1Wrap = &wrap;
-        collide.m_rigidBody = c.body;
-        collide.dynmargin = margin;  // static colliders: no motion margin
-        collide.stamargin = margin;
+        Contact contact;
         for (int i = 0; i < body->m_nodes.size(); ++i) {
-          if (c.may_touch(body->m_nodes[i].m_x)) collide.DoNode(body->m_nodes[i]);
+          const btSoftBody::Node& n = body->m_nodes[i];
+          if (n.m_im <= 0 || !c.may_touch(n.m_x)) continue;
+          if (body->checkContact(&wrap, n.m_x, detection_margin_, contact.cti)) {
+            contact.node = i;
+            contacts_.push_back(contact);
+          }
         }
       }
-    }
-    if (solve_) {
-      for (int b = 0; b < getSoftBodyArray().size(); ++b) solve_(getSoftBodyArray()[b], dt);
-    } else {
-      solveSoftBodiesConstraints(dt);
+      solve_(body, contacts_, dt);
     }
     solver->updateSoftBodies();
   }
@@ -105,7 +113,8 @@ class OrderedSoftRigidWorld final : public btSoftRigidDynamicsWorld {
  private:
   std::vector<Collider> colliders_;
   double detection_margin_ = 0;
-  std::function<void(btSoftBody*, btScalar)> solve_;
+  std::vector<Contact> contacts_;
+  Solver solve_;
 };
 
 btVector3 Bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
@@ -150,10 +159,12 @@ class BulletTissue final : public TissueBackend {
         lattice_(MakeFlapLattice(scene, params.GetInt("nodes_x"), params.GetInt("nodes_y"))),
         substeps_(params.GetInt("substeps")),
         dt_(params.Get("step_s") / substeps_),
+        xpbd_substeps_(params.GetInt("xpbd_substeps")),
         xpbd_iterations_(params.GetInt("xpbd_iterations")),
         friction_(params.Get("friction")),
         springs_(MakeSheetSprings(lattice_, params.Get("stretch_stiffness"), params.Get("shear_stiffness"))),
-        hinges_(MakeBendingHinges(lattice_)) {
+        hinges_(MakeBendingHinges(lattice_)),
+        sheet_(springs_, hinges_, lattice_.size(), params.Get("plate_bending")) {
     TissueState initial;
     initial.x = lattice_.draped;
     initial.v.assign(lattice_.size(), Eigen::Vector3d::Zero());
@@ -319,21 +330,21 @@ class BulletTissue final : public TissueBackend {
     world_->AddCollider({tumour_.get(), [tc, tr](const btVector3& p) {
                            return (Ei(p) - tc).squaredNorm() <= tr * tr;
                          }});
-    world_->SetSolver([this](btSoftBody* body, btScalar dt) { Solve(body, dt); });
+    world_->SetSolver([this](btSoftBody* body, const std::vector<OrderedSoftRigidWorld::Contact>& contacts,
+                             btScalar dt) { Solve(body, contacts, dt); });
   }
 
-  // The step's constraint solve, on the predicted positions with the contacts Bullet found
-  // there: `xpbd_iterations` Gauss-Seidel sweeps, each of the flap's elasticity
-  // (sheet_elasticity.h: membrane springs and bending hinges, every other sweep in reverse order)
-  // and then of the contacts, and finally v = (x - x_old) (1 - kDP) / dt as Bullet's own solve
-  // ends. Bullet's links are not used (their kLST stiffness has no unit and depends on
+  // The step's constraint solve, with the contacts Bullet found at the predicted positions:
+  // `xpbd_substeps` XPBD substeps, each of `xpbd_iterations` Gauss-Seidel sweeps of the flap's
+  // elasticity (XpbdSheet: membrane springs and bending hinges) and then of the contacts, and
+  // finally the last substep's velocity times (1 - kDP) as Bullet's own solve ends. Bullet's links are not used (their kLST stiffness has no unit and depends on
   // iterations; two-hop links hang like cloth: docs/backends.md), nor its contact pass
   // (PSolve_RContacts): that resets a node's normal motion to the step's start and adds back a
   // kKHR share of the depth it finds, so against the stiff XPBD pull a resting node crept
   // outward ~0.02 mm per step until its predicted position left the margin, found no contact and
   // fell 0.15 mm in one step (rest jitter of 50-90 mm/s). Bullet still integrates, finds the
   // contacts (signed-distance field, margin, normal) and holds the state.
-  void Solve(btSoftBody* body, btScalar dt) {
+  void Solve(btSoftBody* body, const std::vector<OrderedSoftRigidWorld::Contact>& found, btScalar dt) {
     const int n = lattice_.size();
     pass_x_.resize(n);
     pass_q_.resize(n);
@@ -344,12 +355,9 @@ class BulletTissue final : public TissueBackend {
       pass_w_[i] = body->m_nodes[i].m_im;
     }
     contacts_.clear();
-    for (int k = 0; k < body->m_rcontacts.size(); ++k) {
-      const btSoftBody::RContact& c = body->m_rcontacts[k];
-      if (c.m_node->m_im <= 0) continue;  // pinned or grasped: kinematic
+    for (const OrderedSoftRigidWorld::Contact& c : found) {
       // Bullet's plane is the surface grown by the detection margin; move it to the margin.
-      Contact contact{static_cast<int>(c.m_node - &body->m_nodes[0]), Ei(c.m_cti.m_normal),
-                      c.m_cti.m_offset + detection_extra_};
+      Contact contact{c.node, Ei(c.cti.m_normal), c.cti.m_offset + detection_extra_};
       // A node that began the step below its plane is lifted onto it, start and all, so that
       // removing old penetration does not become outward speed (Macklin et al. 2014,
       // pre-stabilisation): otherwise a node pushed out overshot and came back the next step.
@@ -360,25 +368,55 @@ class BulletTissue final : public TissueBackend {
       }
       contacts_.push_back(contact);
     }
-    spring_lambda_.assign(springs_.size(), 0.0);
-    hinge_lambda_.assign(hinges_.size(), 0.0);
-    const double rigidity = params_.Get("plate_bending");
-    for (int sweep = 0; sweep < xpbd_iterations_; ++sweep) {
-      const bool reverse = sweep % 2 == 1;
-      ProjectSprings(springs_, dt, pass_w_, &spring_lambda_, &pass_x_, reverse);
-      // The hinges' normals, refreshed every fourth sweep: held for the whole step, a flap folded
-      // by a hard drag kept ringing at ~1e-6 J after release (the Gauss-Newton constraint is not
-      // conservative); refreshed every sweep it costs 15% more for no measurable gain.
-      if (sweep % 4 == 0) HingeNormals(hinges_, pass_x_, &pass_n_);
-      ProjectBending(hinges_, rigidity, dt, pass_w_, pass_n_, &hinge_lambda_, &pass_x_, reverse);
-      ProjectContacts();
+    // Substeps (Macklin et al., "Small steps in physics simulation", SCA 2019): the step is cut
+    // into xpbd_substeps, each predicting from its own velocity and projecting xpbd_iterations
+    // sweeps. Bullet's prediction x = q + (v + g dt) dt is redone in parts: the kinematic nodes
+    // (pinned, grasped) move in equal parts along their straight line to Bullet's prediction.
+    const double h = dt / xpbd_substeps_;
+    const Eigen::Vector3d g = Ei(body->m_worldInfo->m_gravity);
+    pass_goal_ = pass_x_;
+    pass_v_.resize(n);
+    for (int i = 0; i < n; ++i) {
+      pass_v_[i] = pass_w_[i] > 0 ? Eigen::Vector3d(Ei(body->m_nodes[i].m_v) - g * dt) : Eigen::Vector3d::Zero();
+      pass_x_[i] = pass_q_[i];
     }
-    const double vc = (1 - body->m_cfg.kDP) / dt;
+    if (h != prepared_h_ || pass_w_ != prepared_w_) {
+      sheet_.Prepare(h, pass_w_);
+      prepared_h_ = h;
+      prepared_w_ = pass_w_;
+    }
+    for (int sub = 1; sub <= xpbd_substeps_; ++sub) {
+      pass_start_ = pass_x_;
+      const double f = double(sub) / xpbd_substeps_;
+      for (int i = 0; i < n; ++i) {
+        if (pass_w_[i] > 0) {
+          pass_v_[i] += g * h;
+          pass_x_[i] += pass_v_[i] * h;
+        } else {
+          pass_x_[i] = pass_q_[i] + (pass_goal_[i] - pass_q_[i]) * f;
+        }
+      }
+      sheet_.BeginStep();
+      for (int it = 0; it < xpbd_iterations_; ++it) {
+        // The normals, refreshed every fourth sweep (and every substep): held for a whole step of
+        // 16 sweeps, a flap folded by a hard drag kept ringing at ~1e-6 J after release (the
+        // Gauss-Newton constraint is not conservative).
+        if (it % 4 == 0) sheet_.UpdateNormals(pass_x_);
+        // Alternating direction within a substep only: alternating it from one substep to the
+        // next (one sweep each) made the flap ring and blow up in the stiff membrane's modes.
+        sheet_.Sweep(&pass_x_, it % 2 == 1);
+        ProjectContacts();
+      }
+      for (int i = 0; i < n; ++i) {
+        if (pass_w_[i] > 0) pass_v_[i] = (pass_x_[i] - pass_start_[i]) / h;
+      }
+    }
+    const double keep = 1 - body->m_cfg.kDP;
     for (int i = 0; i < n; ++i) {
       btSoftBody::Node& node = body->m_nodes[i];
       if (node.m_im <= 0) continue;
       node.m_x = Bt(pass_x_[i]);
-      node.m_v = Bt((pass_x_[i] - pass_q_[i]) * vc);
+      node.m_v = Bt(pass_v_[i] * keep);
       node.m_f.setZero();
     }
   }
@@ -386,14 +424,15 @@ class BulletTissue final : public TissueBackend {
   // Position-based contact (Macklin et al., "Unified particle physics for real-time
   // applications", SIGGRAPH 2014, sec. 6): a node below its contact plane (the collider's
   // surface grown by the margin) is put back on it, and its tangential motion this step is
-  // removed up to friction times that correction (all of it inside the friction cone).
+  // removed up to friction times that correction (all of it inside the friction cone): its
+  // tangential motion since the substep's start.
   void ProjectContacts() {
     for (const Contact& c : contacts_) {
       Eigen::Vector3d& x = pass_x_[c.node];
       const double depth = -(c.normal.dot(x) + c.offset);
       if (depth <= 0) continue;
       x += depth * c.normal;
-      Eigen::Vector3d slide = x - pass_q_[c.node];
+      Eigen::Vector3d slide = x - pass_start_[c.node];
       slide -= slide.dot(c.normal) * c.normal;
       const double length = slide.norm();
       const double limit = friction_ * depth;
@@ -487,14 +526,18 @@ class BulletTissue final : public TissueBackend {
   FlapLattice lattice_;
   int substeps_;
   double dt_;
+  int xpbd_substeps_;
   int xpbd_iterations_;
   double friction_;
   double detection_extra_ = 0;  // m: detection margin minus the body's margin
   std::vector<SheetSpring> springs_;
   std::vector<BendingHinge> hinges_;
+  XpbdSheet sheet_;
+  double prepared_h_ = 0;            // the substep and inverse masses sheet_ is prepared for
+  std::vector<double> prepared_w_;
   // Scratch of the elastic pass (no allocation per step).
-  std::vector<Eigen::Vector3d> pass_x_, pass_n_;
-  std::vector<double> pass_w_, spring_lambda_, hinge_lambda_;
+  std::vector<Eigen::Vector3d> pass_x_;
+  std::vector<double> pass_w_;
   struct Contact {
     int node = 0;
     Eigen::Vector3d normal;  // out of the collider
@@ -502,6 +545,7 @@ class BulletTissue final : public TissueBackend {
   };
   std::vector<Contact> contacts_;
   std::vector<Eigen::Vector3d> pass_q_;  // positions at the step's start
+  std::vector<Eigen::Vector3d> pass_goal_, pass_v_, pass_start_;  // Bullet's prediction; substep
 
   std::unique_ptr<btSoftBodyRigidBodyCollisionConfiguration> config_;
   std::unique_ptr<btCollisionDispatcher> dispatcher_;

@@ -14,7 +14,8 @@ parameters:
   nodes_y: 21
   step_s: 0.0041666667
   substeps: 1
-  xpbd_iterations: 16
+  xpbd_substeps: 8
+  xpbd_iterations: 1
   margin_mm: 2.0
   sdf_voxel_mm: 2
   settle_max_s: 4

@@ -1,3 +1,5 @@
 rb_add_test(backends_tests
-  SOURCES scene_test.cpp flap_test.cpp parameters_test.cpp sheet_elasticity_test.cpp bullet_test.cpp conformance_test.cpp
+  SOURCES scene_test.cpp flap_test.cpp parameters_test.cpp sheet_elasticity_test.cpp bullet_test.cpp xpbd_sheet_test.cpp conformance_test.cpp
   LIBS rb_backends)
+# xpbd_sheet_test reaches into the Bullet backend's private solver header.
+target_include_directories(backends_tests PRIVATE ${PROJECT_SOURCE_DIR}/backends)

@@ -86,6 +86,10 @@ double BendingEnergy(const std::vector<BendingHinge>& hinges, double rigidity,
 double AddBendingForces(const std::vector<BendingHinge>& hinges, double rigidity,
                         const std::vector<Eigen::Vector3d>& x, std::vector<Eigen::Vector3d>* f);
 
+// Hinge h's normal n_b at positions x (it depends only on the middle node b: every hinge at b
+// has the same).
+Eigen::Vector3d HingeNormal(const BendingHinge& h, const std::vector<Eigen::Vector3d>& x);
+
 // Each hinge's normal n_b at positions x, into *normals (one per hinge).
 void HingeNormals(const std::vector<BendingHinge>& hinges, const std::vector<Eigen::Vector3d>& x,
                   std::vector<Eigen::Vector3d>* normals);
