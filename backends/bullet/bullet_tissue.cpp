@@ -31,7 +31,7 @@ std::vector<ParameterSpec> BulletParameterSpecs() {
        "friction against kidney and tumour: a contact removes a node's sliding up to friction "
        "times its normal correction (position-based Coulomb)"},
       {"damping", "1", 0.0, 0.99, 0.05, false, false,
-       "kDP, velocity damping per substep (dt-dependent; fixed, not calibrated)"},
+       "kDP, velocity damping per Bullet step (dt-dependent; fixed, not calibrated)"},
       {"nodes_x", "1", 5, 101, 21, false, true, "lattice nodes along the flap's x extent"},
       {"nodes_y", "1", 5, 101, 21, false, true, "lattice nodes along the flap's y extent"},
       {"step_s", "s", 1e-3, 0.1, 1.0 / 60, false, false, "simulated time per environment step"},
