@@ -1,0 +1,46 @@
+// The calibration holds on phantoms it was not tuned on: the fits committed for phantoms of other
+// stiffnesses (data/phantom/phantom-40kpa-seed2.csv, phantom-120kpa-seed3.csv, made by
+// `retractbench phantom synthesize --youngs-kpa 40 --seed 2` and `--youngs-kpa 120 --seed 3`; the
+// fits in data/calibration/heldout/, each written by `retractbench calibrate` from the hand-set
+// start, command in its provenance) and the shipped fit on the shipped phantom replay under
+// 2.0 mm marker RMSE, and to the RMSE their provenance reports (they were written exactly).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <regex>
+
+#include "retractbench/calibrate/calibrate.h"
+#include "retractbench/common/yaml_map.h"
+
+namespace rb {
+namespace {
+
+struct Fit {
+  std::string backend, phantom, parameters;  // under the data directory
+};
+
+class HeldOut : public ::testing::TestWithParam<Fit> {};
+
+TEST_P(HeldOut, FitReplaysUnderTwoMillimetresAndAsReported) {
+  const Fit& f = GetParam();
+  const Scene scene = LoadScene(DefaultScenePath());
+  const PhantomMeasurements m = ReadMeasurements(DataDir() / f.phantom);
+  const Parameters p = LoadBackendParameters(f.backend, DataDir() / f.parameters);
+  const MarkerErrors e = CompareMarkers(m, SimulateProtocol(f.backend, scene, p, m), VisibleMarkers(m, 6.0));
+  EXPECT_LE(e.overall_mm, 2.0) << f.parameters << " on " << f.phantom;
+  // "marker RMSE A -> B mm" in the provenance: B is what the fit measured on the set it wrote.
+  const std::string provenance = YamlMap::LoadFile(DataDir() / f.parameters).String("provenance");
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(provenance, match, std::regex("-> ([0-9.]+) mm"))) << provenance;
+  EXPECT_NEAR(e.overall_mm, std::stod(match[1]), 0.005) << f.parameters;
+  std::printf("%s on %s: %.3f mm\n", f.parameters.c_str(), f.phantom.c_str(), e.overall_mm);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Bullet, HeldOut,
+    ::testing::Values(Fit{"bullet", "phantom/phantom-v1.csv", "calibration/bullet.yaml"},
+                      Fit{"bullet", "phantom/phantom-40kpa-seed2.csv", "calibration/heldout/bullet-40kpa.yaml"},
+                      Fit{"bullet", "phantom/phantom-120kpa-seed3.csv", "calibration/heldout/bullet-120kpa.yaml"}));
+
+}  // namespace
+}  // namespace rb
