@@ -8,6 +8,7 @@
 #include "retractbench/common/atomic_file.h"
 
 #include "retractbench/common/error.h"
+#include "retractbench/common/names.h"
 #include "retractbench/common/yaml_map.h"
 
 #ifndef RETRACTBENCH_SOURCE_DATA_DIR
@@ -111,7 +112,7 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source) {
   const YamlMap root = YamlMap::Parse(yaml_text, source);
   Scene s;
   s.source = source;
-  s.name = root.String("name");
+  s.name = CheckName(root.String("name"), root.Where("name"));
 
   const YamlMap kidney = root.Map("kidney");
   s.kidney.centre = Mm(kidney, "centre_mm");

@@ -1,7 +1,9 @@
-# rb_common: the few helpers every library shares (errors, strict YAML reading, atomic writes).
+# rb_common: the few helpers every library shares (errors, strict YAML and JSON reading, names, atomic writes).
 add_library(rb_common
   yaml_map.cpp
   atomic_file.cpp
+  names.cpp
+  json_file.cpp
 )
 target_include_directories(rb_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rb_common PUBLIC yaml-cpp Eigen3::Eigen)
+target_link_libraries(rb_common PUBLIC yaml-cpp Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -41,10 +41,16 @@ void WriteFileAtomic(const std::filesystem::path& path, std::string_view content
 }
 
 std::string ReadFile(const std::filesystem::path& path) {
+  std::error_code ec;
+  // A directory opens as an empty stream on Linux; say what it is rather than "empty file".
+  if (std::filesystem::is_directory(path, ec)) {
+    throw Error(path.string() + ": is a directory, expected a file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path.string() + ": cannot open file (does it exist?)");
   std::ostringstream ss;
   ss << in.rdbuf();
+  if (in.bad()) throw Error(path.string() + ": read failed");
   return ss.str();
 }
 

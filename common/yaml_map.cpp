@@ -1,10 +1,12 @@
 #include "retractbench/common/yaml_map.h"
 
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
+#include "retractbench/common/names.h"
 
 namespace rb {
 namespace {
@@ -27,6 +29,32 @@ std::string FormatNumber(double v) {
   return ss.str();
 }
 
+// yaml-cpp keeps every entry of a mapping and node[key] answers the first, so a key given twice
+// would silently drop the second value; refused here for every mapping of the document.
+// `budget` bounds the nodes visited: aliases can make a small file a huge tree.
+void RejectDuplicateKeys(const YAML::Node& n, const std::string& source, int depth, long& budget) {
+  if (depth > 64 || --budget < 0) {
+    throw Error(source + ":" + Line(n) + ": nested too deeply or too large (expected at most 64 "
+                "levels and 100000 nodes)");
+  }
+  if (n.IsMap()) {
+    std::map<std::string, std::string> seen;  // key -> its line
+    for (const auto& kv : n) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "";
+      if (!kv.first.IsScalar()) {
+        throw Error(source + ":" + Line(kv.first) + ": expected a plain key, got " + Shown(kv.first));
+      }
+      if (!seen.emplace(key, Line(kv.first)).second) {
+        throw Error(source + ":" + Line(kv.first) + ": key '" + ShownText(key) +
+                    "' given twice in one mapping (first on line " + seen[key] + ")");
+      }
+      RejectDuplicateKeys(kv.second, source, depth + 1, budget);
+    }
+  } else if (n.IsSequence()) {
+    for (const auto& item : n) RejectDuplicateKeys(item, source, depth + 1, budget);
+  }
+}
+
 }  // namespace
 
 YamlMap::YamlMap(YAML::Node node, std::string source, std::string prefix)
@@ -47,6 +75,8 @@ YamlMap YamlMap::Parse(const std::string& text, const std::string& source) {
     throw Error(source + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
   }
   if (!root.IsMap()) throw Error(source + ": expected a YAML mapping at the top level");
+  long budget = 100000;
+  RejectDuplicateKeys(root, source, 0, budget);
   return YamlMap(root, source, "");
 }
 

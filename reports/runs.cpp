@@ -10,6 +10,8 @@
 
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
+#include "retractbench/common/json_file.h"
+#include "retractbench/common/names.h"
 #include "retractbench/common/yaml_map.h"
 #include "retractbench/reports/csv.h"
 
@@ -35,14 +37,7 @@ std::array<double, 2> Range(const YamlMap& m, const std::string& key) {
   return {v[0], v[1]};
 }
 
-json ParseJsonFile(const fs::path& path) {
-  try {
-    return json::parse(ReadFile(path));
-  } catch (const json::parse_error& e) {
-    throw Error(path.string() + ": malformed JSON (byte " + std::to_string(e.byte) +
-                "): " + e.what());
-  }
-}
+json ParseJsonFile(const fs::path& path) { return LoadJsonFile(path); }
 
 // Typed access to a JSON object with messages naming the file and key.
 class JsonReader {
@@ -202,7 +197,7 @@ EvaluationRecord ReadEvaluation(const fs::path& path, const SceneOutline& outlin
   const json j = ParseJsonFile(path);
   const JsonReader r(j, path.string());
   EvaluationRecord e;
-  e.backend = r.String("backend");
+  e.backend = CheckName(r.String("backend"), path.string() + ": key 'backend'");
   e.success_rate = r.Number("success_rate");
   e.tear_rate = r.Number("tear_rate");
   const json& per = r.Get("per_start");
@@ -397,15 +392,16 @@ std::optional<double> RunRecord::WallSeconds() const {
 RunRecord LoadRun(const fs::path& dir, const SceneOutline& outline) {
   RunRecord run;
   run.dir = dir;
-  run.name = dir.filename().string();
+  run.name = CheckName(dir.filename().string(), dir.string() + ": run folder name");
   const fs::path manifest_path = dir / "manifest.json";
   const json manifest = ParseJsonFile(manifest_path);
   const JsonReader m(manifest, manifest_path.string());
   if (m.String("task") != "retraction") {
     throw Error(manifest_path.string() + ": key 'task': expected \"retraction\"");
   }
-  run.algo = m.String("algo");
-  run.backend = m.String("backend");
+  // Names become parts of output file names and figure scripts: only the names rule passes.
+  run.algo = CheckName(m.String("algo"), manifest_path.string() + ": key 'algo'");
+  run.backend = CheckName(m.String("backend"), manifest_path.string() + ": key 'backend'");
   run.seed = m.Integer("seed", 0);
   run.steps = m.Integer("steps", 1);
   run.start_time = m.String("start_time");

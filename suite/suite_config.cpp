@@ -5,6 +5,7 @@
 
 #include "retractbench/backends/tissue.h"
 #include "retractbench/common/error.h"
+#include "retractbench/common/names.h"
 #include "retractbench/common/yaml_map.h"
 
 namespace rb {
@@ -28,7 +29,7 @@ SuiteConfig LoadSuite(const std::filesystem::path& path) {
   const YamlMap root = YamlMap::LoadFile(path);
   SuiteConfig s;
   s.source = path;
-  s.name = root.String("name");
+  s.name = CheckName(root.String("name"), root.Where("name"));  // Slurm job names, manifests
   s.scene_path = DataRelative(root.String("scene"));
   s.demos_path = DataRelative(root.String("demos"));
   s.steps = root.Integer("steps", 1000, 1'000'000'000);

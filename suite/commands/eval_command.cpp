@@ -5,6 +5,8 @@
 #include "commands/commands.h"
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
+#include "retractbench/common/json_file.h"
+#include "retractbench/common/names.h"
 #include "retractbench/suite/evaluation.h"
 #include "retractbench/suite/exposure.h"
 
@@ -29,17 +31,17 @@ void AddEvalCommand(CLI::App& app) {
   cmd->callback([opt] {
     const std::filesystem::path run = opt->run;
     const std::filesystem::path manifest_path = run / "manifest.json";
-    nlohmann::json manifest;
-    try {
-      manifest = nlohmann::json::parse(ReadFile(manifest_path));
-    } catch (const nlohmann::json::exception& e) {
-      throw Error(manifest_path.string() + ": malformed JSON: " + e.what());
-    }
-    if (manifest.value("task", "") != "retraction") {
+    const nlohmann::json manifest = LoadJsonFile(manifest_path);
+    if (!manifest.is_object() || !manifest.contains("task") || manifest["task"] != "retraction") {
       throw Error(manifest_path.string() + ": key 'task': expected \"retraction\"");
     }
-    const std::string backend =
-        opt->backend.empty() ? manifest.value("backend", std::string("bullet")) : opt->backend;
+    if (opt->backend.empty() && !(manifest.contains("backend") && manifest["backend"].is_string())) {
+      throw Error(manifest_path.string() + ": key 'backend': expected a string (or pass --backend)");
+    }
+    // The backend names the output file evaluation-BACKEND.json: the names rule first.
+    const std::string backend = CheckName(
+        opt->backend.empty() ? manifest["backend"].get<std::string>() : opt->backend,
+        opt->backend.empty() ? manifest_path.string() + ": key 'backend'" : std::string("--backend"));
     Scene scene = LoadScene(DefaultScenePath());
     if (!opt->grid.empty()) {
       int nx = 0, ny = 0;

@@ -5,6 +5,7 @@
 #include "retractbench/algorithms/train.h"
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
+#include "retractbench/common/json_file.h"
 #include "retractbench/demos/demo_file.h"
 #include "retractbench/suite/evaluation.h"
 #include "retractbench/suite/exposure.h"
@@ -41,7 +42,7 @@ JobOutcome RunJob(const SuiteConfig& suite, const SuiteJob& job,
   nlohmann::json manifest;
   const auto manifest_path = dir / "manifest.json";
   if (std::filesystem::exists(manifest_path)) {
-    manifest = nlohmann::json::parse(ReadFile(manifest_path));
+    manifest = LoadJsonFile(manifest_path);
   } else {
     manifest = MakeManifest({"suite", "retraction", job.algo, job.backend, job.seed,
                              static_cast<long long>(options.max_steps)});

@@ -38,7 +38,9 @@ std::string GnuplotScript(const Figure& figure, const GnuplotOptions& options);
 std::string RenderFigure(const Figure& figure, const std::filesystem::path& dir,
                   const GnuplotOptions& options);
 
-// A double-quoted gnuplot string literal.
+// A gnuplot string literal that runs nothing whatever `text` holds: single-quoted (gnuplot
+// expands `...` in double quotes through the shell), apostrophes as U+2019, control characters
+// as spaces.
 std::string GnuplotQuote(const std::string& text);
 
 }  // namespace rb
