@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <optional>
+#include <sstream>
 
 #include "retractbench/common/atomic_file.h"
 
@@ -19,14 +20,29 @@ namespace rb {
 namespace {
 
 constexpr double kMm = 1e-3;
-constexpr double kBig = 1e4;  // mm; generous bound on any coordinate
+// Every coordinate of a scene lies within this many mm of the origin: a surgical workspace is
+// well under a metre, and far larger values only break the engines (Bullet's sparse SDF
+// overflows on a 1e11 mm kidney). Sizes are bounded further by the workspace (CheckScales).
+constexpr double kBig = 1000;
 
-Eigen::Vector3d Mm(const YamlMap& m, const std::string& key) { return m.Vector3(key) * kMm; }
+std::string Mm3(const Eigen::Vector3d& v) {
+  std::ostringstream s;
+  s << "[" << v.x() / kMm << ", " << v.y() / kMm << ", " << v.z() / kMm << "] mm";
+  return s.str();
+}
+
+Eigen::Vector3d Mm(const YamlMap& m, const std::string& key) {
+  const Eigen::Vector3d v = m.Vector3(key);
+  if ((v.array().abs() > kBig).any()) {
+    throw Error(m.Where(key) + ": expected values in [-1000, 1000] mm, got " + Mm3(v * kMm));
+  }
+  return v * kMm;
+}
 
 void RequireOrdered(const YamlMap& m, const std::string& key, double& lo, double& hi) {
   const std::vector<double> v = m.Numbers(key);
-  if (v.size() != 2 || !(v[0] < v[1])) {
-    throw Error(m.Where(key) + ": expected [min, max] with min < max (mm)");
+  if (v.size() != 2 || !(v[0] < v[1]) || std::abs(v[0]) > kBig || std::abs(v[1]) > kBig) {
+    throw Error(m.Where(key) + ": expected [min, max] with min < max, in [-1000, 1000] mm");
   }
   lo = v[0] * kMm;
   hi = v[1] * kMm;
@@ -82,6 +98,33 @@ ExposureSettings ReadExposure(const YamlMap& root) {
 bool Inside(const Box& outer, const Box& inner) {
   return (inner.min.array() >= outer.min.array()).all() &&
          (inner.max.array() <= outer.max.array()).all();
+}
+
+// The workspace sets the scene's scale: with D its diagonal, the kidney's semi-axes are at most
+// D and every point of the scene lies within D of the workspace box.
+void CheckScales(const Scene& s, const YamlMap& root) {
+  const double d = (s.workspace.max - s.workspace.min).norm();
+  const Box near{(s.workspace.min.array() - d).matrix(), (s.workspace.max.array() + d).matrix()};
+  const std::string dmm = std::to_string(static_cast<long long>(std::ceil(d / kMm)));
+  if ((s.kidney.semi_axes.array() > d).any()) {
+    throw Error(root.Map("kidney").Where("semi_axes_mm") + ": expected semi-axes of at most " + dmm +
+                " mm (the workspace's diagonal), got " + Mm3(s.kidney.semi_axes));
+  }
+  auto near_point = [&](const Eigen::Vector3d& p, const std::string& where) {
+    if (!near.Contains(p)) {
+      throw Error(where + ": expected a point within " + dmm + " mm (the workspace's diagonal) of " +
+                  "the workspace box, got " + Mm3(p));
+    }
+  };
+  near_point(s.kidney.centre, root.Map("kidney").Where("centre_mm"));
+  near_point(s.tumour.centre, root.Map("tumour").Where("centre_mm"));
+  near_point(s.camera.position, root.Map("camera").Where("position_mm"));
+  near_point(s.camera.look_at, root.Map("camera").Where("look_at_mm"));
+  for (double x : {s.fat.x_min, s.fat.x_max}) {
+    for (double y : {s.fat.y_min, s.fat.y_max}) {
+      near_point({x, y, s.workspace.min.z()}, root.Map("fat").Where("x_range_mm"));
+    }
+  }
 }
 
 }  // namespace
@@ -181,6 +224,7 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source) {
   root.RejectUnknownKeys();
 
   // Cross-checks between sections.
+  CheckScales(s, root);
   if (!s.workspace.Contains(s.target)) {
     throw Error(root.Where("target_mm") + ": expected a point inside the workspace box");
   }

@@ -84,6 +84,25 @@ TEST(Scene, BadValuesNameFileLineKeyAndExpectation) {
             std::string::npos);
 }
 
+// Lengths far beyond a workspace only break the engines (a 1e11 mm kidney crashed Bullet's
+// sparse SDF while settling): every coordinate is bounded, sizes by the workspace's diagonal.
+TEST(Scene, LengthsAreBoundedByTheWorkspace) {
+  EXPECT_EQ(ErrorOf(Edit("semi_axes_mm", "semi_axes_mm: [1e11, 1e11, 1e11]")),
+            "bad.yaml:8: key 'kidney.semi_axes_mm': expected values in [-1000, 1000] mm, got "
+            "[1e+11, 1e+11, 1e+11] mm");
+  EXPECT_NE(ErrorOf(Edit("semi_axes_mm", "semi_axes_mm: [1e10, 30, 25]")).find("[-1000, 1000] mm"),
+            std::string::npos);
+  EXPECT_EQ(ErrorOf(Edit("semi_axes_mm", "semi_axes_mm: [500, 30, 25]")),
+            "bad.yaml:8: key 'kidney.semi_axes_mm': expected semi-axes of at most 195 mm (the "
+            "workspace's diagonal), got [500, 30, 25] mm");
+  EXPECT_NE(ErrorOf(Edit("position_mm", "position_mm: [900, 0, 70]")).find("camera.position_mm"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Edit("x_range_mm", "x_range_mm: [-25, 1e300]")).find("fat.x_range_mm"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Edit("z_mm", "z_mm: 1e6")).find("evaluation_grid.z_mm"), std::string::npos);
+  EXPECT_EQ(ErrorOf(Edit("semi_axes_mm", "semi_axes_mm: [194, 30, 25]")), "");
+}
+
 TEST(Scene, MissingUnknownAndMalformed) {
   EXPECT_NE(ErrorOf(Edit("thickness_mm", "thicknes_mm: 3")).find("missing key 'fat.thickness_mm'"),
             std::string::npos);
