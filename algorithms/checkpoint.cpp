@@ -3,6 +3,7 @@
 #include "retractbench/algorithms/checkpoint.h"
 
 #include <bit>
+#include <cmath>
 #include <cstring>
 
 #include "retractbench/algorithms/adam.h"
@@ -32,6 +33,14 @@ void Append(std::string& out, const T& v) {
 }
 
 }  // namespace
+
+void CheckNormalizer(const CheckpointReader& r, const Eigen::VectorXd& mean, const Eigen::VectorXd& m2,
+                     double steps, const std::string& what) {
+  r.RequireFinite(mean.data(), mean.size(), what + " mean");
+  r.RequireFinite(m2.data(), m2.size(), what + " M2");
+  if ((m2.array() < 0).any()) r.Fail(what + " M2 holds a negative value (expected >= 0)");
+  if (!std::isfinite(steps) || steps < 0) r.Fail(what + " step count is not a finite number >= 0");
+}
 
 void CheckpointWriter::U64(std::uint64_t v) { Append(payload_, v); }
 void CheckpointWriter::F64(double v) { Append(payload_, v); }
@@ -142,6 +151,20 @@ std::vector<int> CheckpointReader::Ints() {
   for (auto& x : v) x = static_cast<int>(I64());
   return v;
 }
+std::int64_t CheckpointReader::I64In(std::int64_t lo, std::int64_t hi, const std::string& what) {
+  const std::int64_t v = I64();
+  if (v < lo || v > hi) {
+    Fail(what + " is " + std::to_string(v) + ", expected " + std::to_string(lo) + ".." + std::to_string(hi));
+  }
+  return v;
+}
+
+void CheckpointReader::RequireFinite(const double* data, std::size_t n, const std::string& what) const {
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(data[i])) Fail(what + " holds a non-finite value (NaN or inf) at index " + std::to_string(i));
+  }
+}
+
 std::vector<std::uint8_t> CheckpointReader::Bytes() {
   const std::uint64_t n = U64();
   if (n > payload_.size() - pos_) Fail("ends early (bytes)");
@@ -164,9 +187,17 @@ Mlp ReadMlp(CheckpointReader& r) {
   const std::uint64_t n = r.U64();
   if (n == 0 || n > 1000) r.Fail("network has an implausible number of layers");
   std::vector<LayerSpec> layers;
+  double weights = 0;
   for (std::uint64_t k = 0; k < n; ++k) {
     const std::vector<int> v = r.Ints();
-    if (v.size() != 4 || v[0] < 1 || v[1] < 1 || v[2] < 0 || v[2] > 4) r.Fail("bad layer record");
+    if (v.size() != 4 || v[0] < 1 || v[1] < 1 || v[2] < 0 || v[2] > 4 || v[3] < 0 || v[3] > 1)
+      r.Fail("bad layer record (layer " + std::to_string(k) + ")");
+    if (k > 0 && v[0] != layers.back().out)
+      r.Fail("layer " + std::to_string(k) + " takes " + std::to_string(v[0]) + " inputs, the previous gives " +
+             std::to_string(layers.back().out) + " (layer sizes do not chain)");
+    // Bounded before allocating: the parameters must be in the file.
+    weights += (static_cast<double>(v[0]) + 1) * v[1];
+    if (weights > 1e9) r.Fail("network is implausibly large (more than 1e9 parameters)");
     LayerSpec l;
     l.in = v[0];
     l.out = v[1];
@@ -176,6 +207,7 @@ Mlp ReadMlp(CheckpointReader& r) {
   }
   Mlp net(layers);
   r.Vector(net.params(), net.num_params(), "network parameters");
+  r.RequireFinite(net.params().data(), net.params().size(), "network parameters");
   return net;
 }
 
@@ -210,7 +242,10 @@ void ReadAdamInto(CheckpointReader& r, Adam& adam, Eigen::Index size, const std:
   r.ExpectTag("adam");
   r.Vector(adam.m(), size, what + " Adam m");
   r.Vector(adam.v(), size, what + " Adam v");
-  adam.t() = r.I64();
+  r.RequireFinite(adam.m().data(), adam.m().size(), what + " Adam m");
+  r.RequireFinite(adam.v().data(), adam.v().size(), what + " Adam v");
+  if ((adam.v().array() < 0).any()) r.Fail(what + " Adam v holds a negative value (expected >= 0)");
+  adam.t() = r.I64In(0, 1'000'000'000'000, what + " Adam t");
 }
 
 void WriteNormalizer(CheckpointWriter& w, Normalizer& n) {
@@ -226,6 +261,7 @@ void ReadNormalizerInto(CheckpointReader& r, Normalizer& n, const std::string& w
   r.Vector(n.mean(), size, what + " mean");
   r.Vector(n.m2(), size, what + " M2");
   n.steps_ref() = r.F64();
+  CheckNormalizer(r, n.mean(), n.m2(), n.steps_ref(), what);
 }
 
 }  // namespace rb

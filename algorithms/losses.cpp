@@ -45,6 +45,10 @@ void MultiCategorical::Probs(const double* logits, const std::uint8_t* mask, dou
       probs[o + i] = (probs[o + i] + kEps) * (mask ? mask[o + i] : 1);
       s += probs[o + i];
     }
+    if (!std::isfinite(s)) {
+      throw Error("policy: the action probabilities are not finite (NaN or inf in the network's output; "
+                  "a diverged training or a damaged checkpoint)");
+    }
     if (s <= 0) throw Error("action mask disallows every action of a branch");
     for (int i = 0; i < n; ++i) probs[o + i] /= s;
   }
@@ -88,6 +92,10 @@ void MultiCategorical::Sample(const double* logits, const std::uint8_t* mask, Rn
     Softmax(logits + o, n, p);
     double s = 0;
     for (int i = 0; i < n; ++i) s += (p[i] = (p[i] + kEps) * (mask ? mask[o + i] : 1));
+    if (!std::isfinite(s)) {
+      throw Error("policy: the action probabilities are not finite (NaN or inf in the network's output; "
+                  "a diverged training or a damaged checkpoint)");
+    }
     if (s <= 0) throw Error("action mask disallows every action of a branch");
     int a = 0;
     if (greedy) {

@@ -1,7 +1,6 @@
 #include "retractbench/algorithms/options.h"
 
 #include <cstdio>
-#include <limits>
 #include <sstream>
 
 #include "retractbench/common/error.h"
@@ -10,14 +9,29 @@
 namespace rb {
 namespace {
 
-constexpr int kIntMax = std::numeric_limits<int>::max();
-constexpr double kHuge = 1e300;
+// Bounds well past any ML-Agents configuration but short of what cannot be allocated or
+// summed without overflow (docs/formats.md "Hyperparameters"): a buffer of a million steps,
+// networks of at most 16 layers of 2048 units and 2^24 weights, reward strengths up to 1000.
+constexpr int kMaxBuffer = 1'000'000;
+constexpr int kMaxUnits = 2048, kMaxLayers = 16;
+constexpr double kMaxWeights = 16'777'216;
+constexpr double kMaxStrength = 1000, kMaxCoefficient = 1e6;
+constexpr double kMaxSteps = 1e12;
+
+// hidden_units^2 * num_layers, the hidden layers' weights, at most kMaxWeights.
+void CheckNetworkSize(const YamlMap& y, int units, int layers) {
+  if (static_cast<double>(units) * units * layers > kMaxWeights) {
+    throw Error(y.Where("hidden_units") + ": hidden_units^2 * num_layers = " +
+                std::to_string(static_cast<long long>(units) * units * layers) +
+                ", expected at most 16777216 (e.g. 2048 units in 4 layers)");
+  }
+}
 
 std::int64_t Steps(const YamlMap& y, const std::string& key, std::int64_t lo,
                    std::int64_t fallback) {
   if (!y.Has(key)) return fallback;
   // Accept 3e5 as well as 300000; must be integral.
-  const double v = y.Number(key, static_cast<double>(lo), 1e15);
+  const double v = y.Number(key, static_cast<double>(lo), kMaxSteps);
   if (v != static_cast<double>(static_cast<std::int64_t>(v)))
     throw Error(y.Where(key) + ": expected an integer, got " + std::to_string(v));
   return static_cast<std::int64_t>(v);
@@ -44,8 +58,8 @@ TrainOptions LoadTrainOptions(const std::filesystem::path& path) {
 
 TrainOptions ParseTrainOptions(const YamlMap& y, const TrainOptions& defaults) {
   TrainOptions o = defaults;
-  o.batch_size = y.Integer("batch_size", 1, kIntMax, o.batch_size);
-  o.buffer_size = y.Integer("buffer_size", 1, kIntMax, o.buffer_size);
+  o.batch_size = y.Integer("batch_size", 1, kMaxBuffer, o.batch_size);
+  o.buffer_size = y.Integer("buffer_size", 1, kMaxBuffer, o.buffer_size);
   o.learning_rate = y.Number("learning_rate", 0.0, 10.0, o.learning_rate);
   o.linear_schedule = Choice(y, "learning_rate_schedule", o.linear_schedule ? "linear" : "constant",
                              {"linear", "constant"}) == "linear";
@@ -53,9 +67,10 @@ TrainOptions ParseTrainOptions(const YamlMap& y, const TrainOptions& defaults) {
   o.epsilon = y.Number("epsilon", 0.0, 10.0, o.epsilon);
   o.lambd = y.Number("lambd", 0.0, 1.0, o.lambd);
   o.num_epoch = y.Integer("num_epoch", 1, 10000, o.num_epoch);
-  o.time_horizon = y.Integer("time_horizon", 1, kIntMax, o.time_horizon);
-  o.hidden_units = y.Integer("hidden_units", 1, 100000, o.hidden_units);
-  o.num_layers = y.Integer("num_layers", 0, 100, o.num_layers);
+  o.time_horizon = y.Integer("time_horizon", 1, kMaxBuffer, o.time_horizon);
+  o.hidden_units = y.Integer("hidden_units", 1, kMaxUnits, o.hidden_units);
+  o.num_layers = y.Integer("num_layers", 0, kMaxLayers, o.num_layers);
+  CheckNetworkSize(y, o.hidden_units, o.num_layers);
   o.normalize = y.Boolean("normalize", o.normalize);
   o.max_steps = Steps(y, "max_steps", 1, o.max_steps);
   // A top-level gamma (0.x layout) is the default of every signal's gamma.
@@ -69,7 +84,7 @@ TrainOptions ParseTrainOptions(const YamlMap& y, const TrainOptions& defaults) {
     if (auto ext = signals->OptionalMap("extrinsic")) {
       any = true;
       o.extrinsic.enabled = true;
-      o.extrinsic.strength = ext->Number("strength", 0.0, kHuge, 1.0);
+      o.extrinsic.strength = ext->Number("strength", 0.0, kMaxStrength, 1.0);
       o.extrinsic.gamma = ext->Number("gamma", 0.0, 1.0, gamma);
       ext->RejectUnknownKeys();
     }
@@ -77,14 +92,15 @@ TrainOptions ParseTrainOptions(const YamlMap& y, const TrainOptions& defaults) {
     if (auto g = signals->OptionalMap("gail")) {
       any = true;
       o.gail.enabled = true;
-      o.gail.strength = g->Number("strength", 0.0, kHuge, o.gail.strength);
+      o.gail.strength = g->Number("strength", 0.0, kMaxStrength, o.gail.strength);
       o.gail.gamma = g->Number("gamma", 0.0, 1.0, gamma);
       o.gail.demo_path = g->String("demo_path", o.gail.demo_path);
       o.gail.use_actions = g->Boolean("use_actions", o.gail.use_actions);
       o.gail.learning_rate = g->Number("learning_rate", 0.0, 10.0, o.gail.learning_rate);
-      o.gail.hidden_units = g->Integer("hidden_units", 1, 100000, o.gail.hidden_units);
-      o.gail.num_layers = g->Integer("num_layers", 0, 100, o.gail.num_layers);
-      o.gail.gradient_penalty = g->Number("gradient_penalty", 0.0, kHuge, o.gail.gradient_penalty);
+      o.gail.hidden_units = g->Integer("hidden_units", 1, kMaxUnits, o.gail.hidden_units);
+      o.gail.num_layers = g->Integer("num_layers", 0, kMaxLayers, o.gail.num_layers);
+      CheckNetworkSize(*g, o.gail.hidden_units, o.gail.num_layers);
+      o.gail.gradient_penalty = g->Number("gradient_penalty", 0.0, kMaxCoefficient, o.gail.gradient_penalty);
       o.gail.bootstrap_terminal = g->Boolean("bootstrap_terminal", o.gail.bootstrap_terminal);
       o.gail.gate_until_updated = g->Boolean("gate_until_updated", o.gail.gate_until_updated);
       g->RejectUnknownKeys();
@@ -95,11 +111,11 @@ TrainOptions ParseTrainOptions(const YamlMap& y, const TrainOptions& defaults) {
   if (auto bc = y.OptionalMap("behavioral_cloning")) {
     auto& b = o.behavioral_cloning;
     b.enabled = true;
-    b.strength = bc->Number("strength", 0.0, kHuge, b.strength);
+    b.strength = bc->Number("strength", 0.0, kMaxStrength, b.strength);
     b.steps = Steps(*bc, "steps", 0, b.steps);
-    b.samples_per_update = bc->Integer("samples_per_update", 0, kIntMax, b.samples_per_update);
+    b.samples_per_update = bc->Integer("samples_per_update", 0, kMaxBuffer, b.samples_per_update);
     b.num_epoch = bc->Integer("num_epoch", 1, 10000, b.num_epoch);
-    b.batch_size = bc->Integer("batch_size", 0, kIntMax, b.batch_size);
+    b.batch_size = bc->Integer("batch_size", 0, kMaxBuffer, b.batch_size);
     bc->String("demo_path", "");  // accepted for ML-Agents compatibility; demos come in memory
     bc->RejectUnknownKeys();
   }
@@ -113,13 +129,13 @@ TrainOptions ParseTrainOptions(const YamlMap& y, const TrainOptions& defaults) {
                                 : v == "minibatch" ? AdvantageNormalization::kMinibatch
                                                    : AdvantageNormalization::kNone;
   }
-  o.max_grad_norm = y.Number("max_grad_norm", 0.0, kHuge, o.max_grad_norm);
+  o.max_grad_norm = y.Number("max_grad_norm", 0.0, kMaxCoefficient, o.max_grad_norm);
   o.init = Choice(y, "init", o.init == InitScheme::kMlAgents ? "mlagents" : "orthogonal",
                   {"mlagents", "orthogonal"}) == "mlagents"
                ? InitScheme::kMlAgents
                : InitScheme::kOrthogonal;
   o.adam_epsilon = y.Number("adam_epsilon", 0.0, 1.0, o.adam_epsilon);
-  o.value_loss_coef = y.Number("value_loss_coef", 0.0, kHuge, o.value_loss_coef);
+  o.value_loss_coef = y.Number("value_loss_coef", 0.0, kMaxCoefficient, o.value_loss_coef);
   o.checkpoint_interval = Steps(y, "checkpoint_interval", 1, o.checkpoint_interval);
   o.keep_checkpoints = y.Integer("keep_checkpoints", 1, 1000, o.keep_checkpoints);
   if (y.Has("seed")) o.seed = static_cast<std::uint64_t>(Steps(y, "seed", 0, 0));

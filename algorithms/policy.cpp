@@ -75,6 +75,7 @@ Policy Policy::Read(CheckpointReader& r) {
     n.mean() = Eigen::Map<const Eigen::VectorXd>(mean.data(), mean.size());
     n.m2() = Eigen::Map<const Eigen::VectorXd>(m2.data(), m2.size());
     n.steps_ref() = steps;
+    CheckNormalizer(r, n.mean(), n.m2(), n.steps_ref(), "observation normaliser");
     normalizer = n;
   }
   try {

@@ -429,8 +429,12 @@ void PpoTrainer::Load(CheckpointReader& r) {
   if (r.Ints() != dist_.branch_sizes()) r.Fail("action branches differ from this task's");
   if (r.Ints() != std::vector<int>{static_cast<int>(signals_.size()), gail_index_})
     r.Fail("reward signals differ from this configuration's");
-  step_ = r.I64();
-  rng_.SetState(r.String());
+  step_ = r.I64In(0, 1'000'000'000'000, "trainer step");
+  try {
+    rng_.SetState(r.String());
+  } catch (const Error& e) {
+    r.Fail(e.what());
+  }
   ReadMlpInto(r, actor_, "actor");
   ReadMlpInto(r, critic_, "critic");
   ReadAdamInto(r, actor_adam_, actor_.num_params(), "actor");
@@ -444,7 +448,7 @@ void PpoTrainer::Load(CheckpointReader& r) {
     discriminator_->set_has_updated(r.Bool());
   }
   r.ExpectTag("buffer");
-  buffer_count_ = static_cast<int>(r.I64());
+  buffer_count_ = static_cast<int>(r.I64In(0, options_.buffer_size + options_.time_horizon, "update buffer count"));
   buf_obs_ = r.Doubles();
   buf_actions_ = r.Ints();
   buf_masked_ = r.Bool();
@@ -458,6 +462,16 @@ void PpoTrainer::Load(CheckpointReader& r) {
   if (buf_obs_.size() != n * obs_size_ || buf_logp_.size() != n || buf_adv_.size() != n ||
       buf_values_.size() != n * signals_.size())
     r.Fail("update buffer is inconsistent");
+  for (const std::vector<double>* v : {&buf_obs_, &buf_logp_, &buf_values_, &buf_returns_, &buf_adv_, &buf_done_})
+    r.RequireFinite(v->data(), v->size(), "update buffer");
+  const std::vector<int>& branches = dist_.branch_sizes();
+  if (buf_actions_.size() != n * branches.size()) r.Fail("update buffer's actions are inconsistent");
+  for (size_t i = 0; i < buf_actions_.size(); ++i) {
+    const int size = branches[i % branches.size()];
+    if (buf_actions_[i] < 0 || buf_actions_[i] >= size)
+      r.Fail("update buffer's action " + std::to_string(i) + " is " + std::to_string(buf_actions_[i]) +
+             ", expected 0.." + std::to_string(size - 1));
+  }
 }
 
 }  // namespace rb

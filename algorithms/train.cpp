@@ -79,20 +79,44 @@ void SaveCheckpoint(const fs::path& run_dir, const PpoTrainer& trainer, const Lo
   for (size_t i = 0; i + keep < all.size(); ++i) fs::remove(all[i]);
 }
 
-LoopState LoadCheckpoint(const fs::path& file, PpoTrainer& trainer) {
+LoopState LoadCheckpoint(const fs::path& file, PpoTrainer& trainer, std::int64_t min_episodes_csv,
+                         std::int64_t min_updates_csv) {
   CheckpointReader r = CheckpointReader::Open(file);
   trainer.Load(r);
   r.ExpectTag("loop");
   LoopState s;
-  s.env_steps = r.I64();
-  s.episodes = r.I64();
-  s.updates = r.I64();
-  s.last_checkpoint = r.I64();
+  // A crafted count (env_steps -1e15) would train for ever; each is checked against the others.
+  s.env_steps = r.I64In(0, 1'000'000'000'000, "environment steps");
+  s.episodes = r.I64In(0, s.env_steps, "episodes");
+  s.updates = r.I64In(0, s.env_steps, "updates");
+  s.last_checkpoint = r.I64In(0, s.env_steps, "last checkpoint step");
   const std::vector<double> rr = r.Doubles();
+  if (rr.size() > static_cast<size_t>(kReturnWindow)) r.Fail("recent returns hold " + std::to_string(rr.size()) + " values, expected at most " + std::to_string(kReturnWindow));
+  r.RequireFinite(rr.data(), rr.size(), "recent returns");
   s.recent_returns.assign(rr.begin(), rr.end());
-  s.episodes_csv_size = r.U64();
-  s.updates_csv_size = r.U64();
+  // Each log keeps at least its header line.
+  s.episodes_csv_size = static_cast<std::uint64_t>(r.I64In(min_episodes_csv, 1'000'000'000'000'000, "episodes.csv size"));
+  s.updates_csv_size = static_cast<std::uint64_t>(r.I64In(min_updates_csv, 1'000'000'000'000'000, "updates.csv size"));
   return s;
+}
+
+// NaN or inf in a loss poisons every later update without an error: stop at the first one.
+void CheckFinite(const UpdateStats& u, const fs::path& run_dir, const LoopState& st) {
+  std::vector<std::pair<const char*, double>> values = {
+      {"policy loss", u.policy_loss}, {"value loss", u.value_loss}, {"entropy", u.entropy}};
+  if (u.has_gail) {
+    values.push_back({"discriminator loss", u.discriminator.loss});
+    values.push_back({"gradient penalty", u.discriminator.gradient_penalty});
+  }
+  if (u.has_bc) values.push_back({"behavioral cloning loss", u.bc_loss});
+  for (const auto& [name, v] : values) {
+    if (!std::isfinite(v)) {
+      throw Error(run_dir.string() + ": update " + std::to_string(st.updates) + " at step " +
+                  std::to_string(st.env_steps) + ": the " + name +
+                  " is not finite (NaN or inf); training stopped (check reward strengths, learning "
+                  "rates and the environment's rewards)");
+    }
+  }
 }
 
 double MeanReturn(const std::deque<double>& r) {
@@ -138,7 +162,8 @@ TrainResult Train(const TrainOptions& options, Environment& env, const Demonstra
   const fs::path latest = LatestCheckpoint(run_dir);
   const fs::path episodes_path = run_dir / "episodes.csv", updates_path = run_dir / "updates.csv";
   if (!latest.empty()) {
-    st = LoadCheckpoint(latest, trainer);
+    st = LoadCheckpoint(latest, trainer, static_cast<std::int64_t>(episode_header.size()) + 1,
+                        static_cast<std::int64_t>(update_header.size()) + 1);
     CutTo(episodes_path, st.episodes_csv_size);
     CutTo(updates_path, st.updates_csv_size);
     result.resumed = true;
@@ -207,6 +232,7 @@ TrainResult Train(const TrainOptions& options, Environment& env, const Demonstra
       if (trainer.ReadyToUpdate()) {
         const UpdateStats u = trainer.Update();
         ++st.updates;
+        CheckFinite(u, run_dir, st);
         std::string row = std::to_string(st.env_steps) + "," + std::to_string(st.updates) + "," +
                           std::to_string(u.buffer) + "," + Num(u.policy_loss) + "," +
                           Num(u.value_loss) + "," + Num(u.entropy) + "," + Num(u.approx_kl) +
@@ -227,6 +253,10 @@ TrainResult Train(const TrainOptions& options, Environment& env, const Demonstra
 
     if (episode_end) {
       ++st.episodes;
+      if (!std::isfinite(episode_return)) {
+        throw Error(run_dir.string() + ": episode " + std::to_string(st.episodes) + " at step " +
+                    std::to_string(st.env_steps) + ": the return is not finite; training stopped");
+      }
       std::string row = std::to_string(st.env_steps) + "," + std::to_string(st.episodes) + "," +
                         Num(episode_return) + "," + std::to_string(episode_length);
       for (double s : episode_signals) row += "," + Num(s);

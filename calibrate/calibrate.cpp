@@ -216,6 +216,11 @@ CalibrationReport Calibrate(const std::string& backend, const Scene& scene, cons
     throw Error("calibrate: the start parameters cannot be simulated");
   }
   report.before = CompareMarkers(m, *first, visible);
+  const std::string source = m.source.empty() ? "the measurements" : m.source;
+  if (!std::isfinite(report.before.overall_mm)) {
+    throw Error("calibrate: the marker RMSE of the start parameters against " + source +
+                " is not finite (expected finite marker positions)");
+  }
 
   ceres::Problem::Options problem_options;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // one shared loss
@@ -290,6 +295,10 @@ CalibrationReport Calibrate(const std::string& backend, const Scene& scene, cons
   // "After" is the fitted set exactly as written (with its own substeps), simulated once more.
   report.after = CompareMarkers(m, SimulateProtocol(backend, scene, *fitted, m, options.replay), visible);
   ++report.simulations;
+  if (!std::isfinite(report.after.overall_mm) || !std::isfinite(summary.final_cost)) {
+    throw Error("calibrate: the fit against " + source + " ended with a non-finite marker RMSE or cost "
+                "(no parameters written)");
+  }
 
   // Standard deviations: Ceres's covariance (J^T J)^-1 of p at the solution, scaled by the
   // residual variance (the residuals are in mm, not normalised by the noise), then mapped to

@@ -90,6 +90,7 @@ PhantomMeasurements ReadMeasurements(const std::filesystem::path& path) {
 
 PhantomMeasurements ParseMeasurements(const std::string& text, const std::string& source) {
   PhantomMeasurements m;
+  m.source = source;
   std::map<std::string, std::string> meta;
   std::istringstream in(text);
   std::string line;
@@ -108,6 +109,9 @@ PhantomMeasurements ParseMeasurements(const std::string& text, const std::string
     }
     if (used == 0 || used != field.size() || !std::isfinite(v))
       fail(std::string("column '") + column + "': expected a finite number, got \"" + field + "\"");
+    // Lengths as in scene files: within a metre of the origin (CheckAgainstScene bounds them
+    // further by the scene's workspace).
+    if (std::abs(v) > 1000) fail(std::string("column '") + column + "': expected a value in [-1000, 1000] mm, got \"" + field + "\"");
     return v;
   };
   auto integer = [&](const std::string& field, const char* column, int expected) {
@@ -151,7 +155,8 @@ PhantomMeasurements ParseMeasurements(const std::string& text, const std::string
       m.metadata.seed = meta["seed"];
       m.metadata.model = meta["model"];
       m.metadata.noise_sigma_mm = number(meta["noise_sigma_mm"], "noise_sigma_mm");
-      if (m.metadata.noise_sigma_mm < 0) fail("metadata 'noise_sigma_mm': expected >= 0");
+      if (m.metadata.noise_sigma_mm < 0 || m.metadata.noise_sigma_mm > 100)
+        fail("metadata 'noise_sigma_mm': expected a value in [0, 100] mm");
       continue;
     }
     const std::vector<std::string> f = SplitCsv(line);
@@ -211,6 +216,53 @@ PhantomMeasurements ParseMeasurements(const std::string& text, const std::string
   if (m.grasps.empty()) fail("no grasp rows");
   if (marker != static_cast<int>(m.layout.size())) fail("the last step is missing markers");
   return m;
+}
+
+void CheckAgainstScene(const PhantomMeasurements& m, const Scene& scene) {
+  const std::string source = m.source.empty() ? "phantom measurements" : m.source;
+  if (m.metadata.scene != scene.name) {
+    throw Error(source + ": metadata 'scene': the measurements were made for scene '" + m.metadata.scene +
+                "', expected '" + scene.name + "' (pass the matching --scene)");
+  }
+  const double d = (scene.workspace.max - scene.workspace.min).norm();
+  const Box near{(scene.workspace.min.array() - d).matrix(), (scene.workspace.max.array() + d).matrix()};
+  const std::string dmm = std::to_string(static_cast<long long>(std::ceil(d * 1e3)));
+  const double slack = 1e-6;  // m: rounding of the file's 0.1 um
+  auto on_fat = [&](const Eigen::Vector2d& p) {
+    return p.x() >= scene.fat.x_min - slack && p.x() <= scene.fat.x_max + slack &&
+           p.y() >= scene.fat.y_min - slack && p.y() <= scene.fat.y_max + slack;
+  };
+  auto mm = [](const Eigen::Vector2d& p) { return "(" + Mm(p.x()) + ", " + Mm(p.y()) + ") mm"; };
+  for (size_t i = 0; i < m.layout.size(); ++i) {
+    if (!on_fat(m.layout[i])) {
+      throw Error(source + ": marker " + std::to_string(i) + ": columns 'marker_x_mm', 'marker_y_mm': " +
+                  mm(m.layout[i]) + " is off the scene's fat (expected a point of its x and y ranges)");
+    }
+  }
+  auto check_position = [&](const Eigen::Vector3d& x, const std::string& where) {
+    if (!near.Contains(x)) {
+      throw Error(source + ": " + where + ": columns 'x_mm', 'y_mm', 'z_mm': expected a position within " +
+                  dmm + " mm (the workspace's diagonal) of the scene's workspace");
+    }
+  };
+  for (size_t i = 0; i < m.rest.size(); ++i) check_position(m.rest[i], "rest marker " + std::to_string(i));
+  for (size_t g = 0; g < m.grasps.size(); ++g) {
+    const GraspTrial& t = m.grasps[g];
+    const std::string grasp = "grasp " + std::to_string(g);
+    if (!on_fat(t.point)) {
+      throw Error(source + ": " + grasp + ": columns 'grasp_x_mm', 'grasp_y_mm': " + mm(t.point) +
+                  " is off the scene's fat (expected a point of its x and y ranges)");
+    }
+    for (size_t k = 0; k < t.displacement.size(); ++k) {
+      const std::string step = grasp + " step " + std::to_string(k);
+      if (t.displacement[k].norm() > d) {
+        throw Error(source + ": " + step + ": columns 'disp_x_mm', 'disp_y_mm', 'disp_z_mm': a displacement of " +
+                    Mm(t.displacement[k].norm()) + " mm, expected at most " + dmm +
+                    " mm (the scene's workspace diagonal)");
+      }
+      for (size_t i = 0; i < t.markers[k].size(); ++i) check_position(t.markers[k][i], step + " marker " + std::to_string(i));
+    }
+  }
 }
 
 }  // namespace rb

@@ -22,6 +22,10 @@ Eigen::Vector3d InterpolateLattice(const FlapLattice& L, const std::vector<Eigen
 MarkerPositions ReplayProtocol(TissueBackend& backend, const Scene& scene,
                                const PhantomMeasurements& protocol, const ReplayOptions& options,
                                std::vector<std::vector<Eigen::Vector3d>>* shapes) {
+  CheckAgainstScene(protocol, scene);
+  if (options.hold_steps < 0 || options.hold_steps > 100000) {
+    throw Error("calibrate: hold steps " + std::to_string(options.hold_steps) + ": expected 0..100000");
+  }
   const FlapLattice& L = backend.lattice();
   MarkerPositions out;
   auto read = [&] {

@@ -26,7 +26,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help is a ParseError with code 0; every bad option is bad input, status 2 like the rest
+    // (CLI11's own codes, 105 and up, would read as crashes to a caller).
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const rb::Error& e) {
     std::cerr << "retractbench: error: " << e.what() << "\n";
     return 2;

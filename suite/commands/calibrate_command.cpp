@@ -39,10 +39,10 @@ void AddCalibrate(CLI::App& app) {
   cmd->add_option("--out", opt->out, "Output parameter YAML")->required();
   cmd->add_option("--parameters", opt->params, "Start parameters (default data/calibration/B.yaml)");
   cmd->add_option("--scene", opt->scene, "Scene YAML (default data/scenes/phantom-v1.yaml)");
-  cmd->add_option("--max-iterations", opt->max_iterations, "Levenberg-Marquardt iterations")->capture_default_str();
+  cmd->add_option("--max-iterations", opt->max_iterations, "Levenberg-Marquardt iterations")->capture_default_str()->check(CLI::Range(0, 100000));
   cmd->add_option("--grid-levels", opt->grid_levels, "Values per parameter of the coarse grid before the local searches (< 2: none)")->capture_default_str()->check(CLI::Range(0, 9));
   cmd->add_option("--search-evaluations", opt->search_evaluations, "Simulations of the compass search before Levenberg-Marquardt (0: none)")->capture_default_str()->check(CLI::Range(0, 100000));
-  cmd->add_option("--hold-steps", opt->hold_steps, "Env steps held at each displacement")->capture_default_str();
+  cmd->add_option("--hold-steps", opt->hold_steps, "Env steps held at each displacement")->capture_default_str()->check(CLI::Range(0, 100000));
   cmd->add_option("--occlusion-mm", opt->occlusion_mm, "Markers this close to the grasp point are hidden under the jaws (left out), mm")->capture_default_str()->check(CLI::Range(0.0, 100.0));
   cmd->add_flag("--fixed-substeps", opt->fixed_substeps, "Never raise substeps for a stiffer fit (the fit stays within the start's stable range)");
   cmd->add_option("--replay-out", opt->replay_out, "Also write the fitted backend's markers in the measurement format");
@@ -51,6 +51,7 @@ void AddCalibrate(CLI::App& app) {
     const Scene scene = SceneFromOption(opt->scene);
     const Parameters start = ParametersFromOption(opt->backend, opt->params);
     const PhantomMeasurements m = ReadMeasurements(opt->measurements);
+    CheckAgainstScene(m, scene);  // before the fit, not after its first simulation
     CalibrationOptions options;
     options.max_iterations = opt->max_iterations;
     options.replay.hold_steps = opt->hold_steps;

@@ -59,6 +59,10 @@ class CheckpointReader {
   void Vector(Eigen::VectorXd& v, Eigen::Index expected, const std::string& what);
   std::vector<int> Ints();
   std::vector<std::uint8_t> Bytes();
+  // A crafted or damaged file can carry a valid checksum: every value that matters is checked
+  // too. An integer in [lo, hi], and values that must all be finite (`what` names them).
+  std::int64_t I64In(std::int64_t lo, std::int64_t hi, const std::string& what);
+  void RequireFinite(const double* data, std::size_t n, const std::string& what) const;
   [[noreturn]] void Fail(const std::string& message) const;
   const std::string& source() const { return source_; }
 
@@ -78,5 +82,8 @@ void WriteAdam(CheckpointWriter& w, Adam& adam);
 void ReadAdamInto(CheckpointReader& r, Adam& adam, Eigen::Index size, const std::string& what);
 void WriteNormalizer(CheckpointWriter& w, Normalizer& n);
 void ReadNormalizerInto(CheckpointReader& r, Normalizer& n, const std::string& what);
+// Fails unless mean and M2 are finite, M2 >= 0 and the step count finite and >= 0.
+void CheckNormalizer(const CheckpointReader& r, const Eigen::VectorXd& mean, const Eigen::VectorXd& m2,
+                     double steps, const std::string& what);
 
 }  // namespace rb

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "retractbench/backends/scene.h"
+
 namespace rb {
 
 // One grasp point and its retraction: the tip closes on the fat at the rest surface above the
@@ -27,6 +29,7 @@ struct MeasurementMetadata {
 };
 
 struct PhantomMeasurements {
+  std::string source;  // the file it was read from (messages); empty if made in memory
   MeasurementMetadata metadata;
   std::vector<Eigen::Vector2d> layout;   // marker flat-sheet coordinates (x, y), m
   std::vector<Eigen::Vector3d> rest;     // marker positions at rest, m
@@ -42,5 +45,10 @@ std::string FormatMeasurements(const PhantomMeasurements& m);
 // and the line.
 PhantomMeasurements ReadMeasurements(const std::filesystem::path& path);
 PhantomMeasurements ParseMeasurements(const std::string& text, const std::string& source);
+// Throws rb::Error naming the file unless the measurements fit `scene`: made for it (the
+// '# scene:' line), grasp points and markers on its fat, displacements no longer than the
+// workspace's diagonal (a replay moves the tip step_mm per env step, so a huge displacement
+// would replay for millions of steps) and positions within that of the workspace.
+void CheckAgainstScene(const PhantomMeasurements& m, const Scene& scene);
 
 }  // namespace rb
