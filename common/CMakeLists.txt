@@ -4,6 +4,7 @@ add_library(rb_common
   atomic_file.cpp
   names.cpp
   json_file.cpp
+  dir_lock.cpp
 )
 target_include_directories(rb_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rb_common PUBLIC yaml-cpp Eigen3::Eigen nlohmann_json::nlohmann_json)

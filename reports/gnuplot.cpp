@@ -150,6 +150,19 @@ std::pair<int, std::string> RunGnuplot(const fs::path& dir, const std::string& e
   return {code, output};
 }
 
+// Whether a figure file is whole: a PNG ends with its IEND chunk, a PDF with %%EOF, an SVG with
+// </svg> (each followed by at most some whitespace).
+bool OutputComplete(const std::string& bytes, const std::string& ext) {
+  std::string_view b = bytes;
+  if (ext == "png") {
+    static const std::string_view kIend("IEND\xae\x42\x60\x82", 8);
+    return b.size() > 8 + 12 && b.starts_with("\x89PNG") && b.ends_with(kIend);
+  }
+  while (!b.empty() && (b.back() == '\n' || b.back() == '\r' || b.back() == ' ')) b.remove_suffix(1);
+  if (ext == "pdf") return b.starts_with("%PDF") && b.ends_with("%%EOF");
+  return b.ends_with("</svg>");
+}
+
 // Cairo 1.16 writes the current time as the PDF's CreationDate and ignores SOURCE_DATE_EPOCH;
 // overwriting the date in place with one of the same length keeps the xref offsets valid and
 // makes reruns byte-identical.
@@ -169,6 +182,7 @@ void PinPdfDate(const fs::path& pdf) {
 }  // namespace
 
 std::string RenderFigure(const Figure& f, const fs::path& dir, const GnuplotOptions& o) {
+  RemoveStaleTemporaries(dir);
   for (const auto& [file, content] : f.data) WriteFileAtomic(dir / file, content);
   const std::string script = f.name + ".gp";
   WriteFileAtomic(dir / script, GnuplotScript(f, o));
@@ -183,14 +197,34 @@ std::string RenderFigure(const Figure& f, const fs::path& dir, const GnuplotOpti
     throw Error((dir / script).string() + ": gnuplot failed (exit " + std::to_string(code) +
                 "):\n" + output);
   }
-  for (const char* ext : {"svg", "png", "pdf"}) {
-    const fs::path tmp = dir / (prefix + f.name + "." + ext);
-    const fs::path final = dir / (f.name + "." + ext);
-    std::error_code ec;
-    if (!fs::exists(tmp)) throw Error((dir / script).string() + ": gnuplot wrote no " + final.filename().string() + ":\n" + output);
-    if (std::string(ext) == "pdf") PinPdfDate(tmp);
-    fs::rename(tmp, final, ec);
-    if (ec) throw Error(final.string() + ": cannot replace: " + ec.message());
+  // Every output is checked whole before any is renamed into place: gnuplot exits 0 even when
+  // the disk filled up under it, leaving an empty PDF or a truncated PNG.
+  const char* exts[] = {"svg", "png", "pdf"};
+  auto remove_temporaries = [&] {
+    std::error_code ignored;
+    for (const char* ext : exts) fs::remove(dir / (prefix + f.name + "." + ext), ignored);
+  };
+  try {
+    for (const char* ext : exts) {
+      const fs::path tmp = dir / (prefix + f.name + "." + ext);
+      const std::string final = f.name + "." + ext;
+      if (!fs::exists(tmp)) throw Error((dir / script).string() + ": gnuplot wrote no " + final + ":\n" + output);
+      const std::string bytes = ReadFile(tmp);
+      if (!OutputComplete(bytes, ext)) {
+        throw Error((dir / final).string() + ": gnuplot's output is empty or truncated (" +
+                    std::to_string(bytes.size()) + " bytes; is the disk full?)");
+      }
+      if (std::string(ext) == "pdf") PinPdfDate(tmp);
+    }
+    for (const char* ext : exts) {
+      std::error_code ec;
+      const fs::path final = dir / (f.name + "." + ext);
+      fs::rename(dir / (prefix + f.name + "." + ext), final, ec);
+      if (ec) throw Error(final.string() + ": cannot replace: " + ec.message());
+    }
+  } catch (...) {
+    remove_temporaries();
+    throw;
   }
   return output;
 }

@@ -180,6 +180,7 @@ ReportSummary WriteReport(const fs::path& runs_dir, const fs::path& out_dir,
   const fs::path figures = out_dir / "figures", tables = out_dir / "tables";
   fs::create_directories(figures);
   fs::create_directories(tables);
+  for (const fs::path& d : {out_dir, figures, tables}) RemoveStaleTemporaries(d);  // a killed report's
 
   const Curves curves = LearningCurves(c);
   std::vector<Figure> curve_figures;  // one, or none without episodes

@@ -1,6 +1,7 @@
 #include "retractbench/reports/runs.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -57,7 +58,8 @@ class JsonReader {
   }
   std::int64_t Integer(const std::string& key, std::int64_t lo) const {
     const json& v = Get(key);
-    if (!v.is_number_integer() || v.get<std::int64_t>() < lo) {
+    const bool too_big = v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX);
+    if (!v.is_number_integer() || too_big || v.get<std::int64_t>() < lo) {
       throw Error(where_ + ": key '" + key + "': expected an integer >= " + std::to_string(lo));
     }
     return v.get<std::int64_t>();
@@ -95,6 +97,23 @@ double ParseCell(const std::string& cell, const std::string& where) {
   return v;
 }
 
+// A whole number in [lo, hi] written as digits (with an optional '-'): "12.5", "1e30" (which
+// would overflow int64) and "12abc" are refused.
+std::int64_t ParseIntegerCell(const std::string& cell, const std::string& where, std::int64_t lo,
+                              std::int64_t hi) {
+  std::int64_t v = 0;
+  const char* end = cell.data() + cell.size();
+  const auto [ptr, ec] = std::from_chars(cell.data(), end, v);
+  if (cell.empty() || ec != std::errc() || ptr != end || v < lo || v > hi) {
+    throw Error(where + ": expected a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                "], got \"" + cell + "\"");
+  }
+  return v;
+}
+
+// Environment steps of any run: far beyond any training, far below int64 overflow.
+constexpr std::int64_t kMaxSteps = 1'000'000'000'000;
+
 // A CSV file with a header line: the header's cells and each non-empty record's cells with its
 // "FILE:LINE" for messages. Every record must have as many cells as the header.
 struct CsvRows {
@@ -109,7 +128,15 @@ struct CsvRows {
 };
 
 CsvRows ReadCsvRows(const fs::path& path) {
-  std::istringstream in(ReadFile(path));
+  const std::string text = ReadFile(path);
+  // Every writer ends each row with a newline: a last line without one is a cut-off write, whose
+  // last number may be short ("-0.52" of "-0.5213").
+  if (!text.empty() && text.back() != '\n') {
+    const size_t lines = static_cast<size_t>(std::count(text.begin(), text.end(), '\n')) + 1;
+    throw Error(path.string() + ":" + std::to_string(lines) +
+                ": the last line does not end with a newline (a truncated file?)");
+  }
+  std::istringstream in(text);
   std::string line;
   if (!std::getline(in, line)) throw Error(path.string() + ":1: empty file, expected a header");
   CsvRows csv;
@@ -142,12 +169,21 @@ std::vector<EpisodeRecord> ReadEpisodes(const fs::path& path, std::int64_t max_l
   std::vector<EpisodeRecord> rows;
   for (const auto& [where, cells] : csv.rows) {
     EpisodeRecord r;
-    r.step = static_cast<std::int64_t>(ParseCell(cells[c_step], where + ": column 'step'"));
-    r.length = static_cast<std::int64_t>(ParseCell(cells[c_length], where + ": column 'length'"));
+    r.step = ParseIntegerCell(cells[c_step], where + ": column 'step'", 1, kMaxSteps);
+    r.length = ParseIntegerCell(cells[c_length], where + ": column 'length'", 1, kMaxSteps);
     r.extrinsic = ParseCell(cells[c_extrinsic], where + ": column 'reward_extrinsic'");
-    if (r.length < 1 || r.length > max_length) {
+    if (r.length > max_length) {
       throw Error(where + ": column 'length': expected an integer in [1, " + std::to_string(max_length) +
                   "] (the longest episode: the manifest's max_episode_steps, else the scene's task.max_steps or the report's --episode-steps)");
+    }
+    if (r.length > r.step) {
+      throw Error(where + ": column 'length': " + cells[c_length] + " is more than the step " + cells[c_step] +
+                  " at the episode's end");
+    }
+    // Generous: 1e6 per step of the longest episode (the paper's reward is at most 1 per step).
+    if (std::abs(r.extrinsic) > 1e6 * static_cast<double>(max_length)) {
+      throw Error(where + ": column 'reward_extrinsic': expected a magnitude of at most 1e6 per step of the "
+                  "longest episode, got \"" + cells[c_extrinsic] + "\"");
     }
     if (!rows.empty() && r.step < rows.back().step) {
       throw Error(where + ": column 'step': decreases (rows must be in training order)");
@@ -168,7 +204,7 @@ std::vector<UpdateRecord> ReadUpdates(const fs::path& path) {
   std::vector<UpdateRecord> rows;
   for (const auto& [where, cells] : csv.rows) {
     UpdateRecord r;
-    r.step = static_cast<std::int64_t>(ParseCell(cells[*c_step], where + ": column 'step'"));
+    r.step = ParseIntegerCell(cells[*c_step], where + ": column 'step'", 0, kMaxSteps);
     if (!rows.empty() && r.step < rows.back().step) {
       throw Error(where + ": column 'step': decreases (rows must be in training order)");
     }
@@ -264,7 +300,7 @@ void ReadTiming(const fs::path& path, RunRecord* run) {
     const std::vector<std::string> cells = SplitCsvLine(line);
     if (cells.size() != 3) throw Error(where + ": expected 3 cells, got " + std::to_string(cells.size()));
     const double t = ParseCell(cells[0], where + ": column 'unix_time_s'");
-    const auto step = static_cast<std::int64_t>(ParseCell(cells[1], where + ": column 'step'"));
+    const std::int64_t step = ParseIntegerCell(cells[1], where + ": column 'step'", 0, kMaxSteps);
     if (cells[2] == "start") {
       close();
       if (number == 2) from_zero = step == 0;
@@ -373,9 +409,20 @@ double ParseUtcTime(const std::string& text, const std::string& where) {
   if (n != 7 || z != 'Z') {
     throw Error(where + ": expected a UTC time like 2026-01-31T12:00:00Z, got \"" + text + "\"");
   }
+  // timegm would normalise 2026-02-30 to March 2nd: every field is checked by a round trip.
+  const std::tm given = tm;
   tm.tm_year -= 1900;
   tm.tm_mon -= 1;
-  return static_cast<double>(timegm(&tm));
+  const std::time_t t = timegm(&tm);
+  std::tm back{};
+  gmtime_r(&t, &back);
+  if (given.tm_year < 1970 || given.tm_year > 9999 || back.tm_year + 1900 != given.tm_year ||
+      back.tm_mon + 1 != given.tm_mon || back.tm_mday != given.tm_mday || back.tm_hour != given.tm_hour ||
+      back.tm_min != given.tm_min || back.tm_sec != given.tm_sec || given.tm_sec > 59) {
+    throw Error(where + ": \"" + text + "\" is not a valid date and time (expected 1970..9999, "
+                "months 01-12, days of the month, hours 00-23, minutes and seconds 00-59)");
+  }
+  return static_cast<double>(t);
 }
 
 double RunRecord::NormalisedReward(const EpisodeRecord& e) const {
@@ -404,12 +451,17 @@ RunRecord LoadRun(const fs::path& dir, const SceneOutline& outline) {
   run.backend = CheckName(m.String("backend"), manifest_path.string() + ": key 'backend'");
   run.seed = m.Integer("seed", 0);
   run.steps = m.Integer("steps", 1);
+  if (run.steps > kMaxSteps) throw Error(manifest_path.string() + ": key 'steps': expected at most 1e12");
   run.start_time = m.String("start_time");
   if (manifest.contains("end_time")) run.end_time = m.String("end_time");
   run.finished = manifest.contains("finished") && m.Boolean("finished");
   // Times are checked now so a bad one is reported as bad input, not later mid-report.
-  ParseUtcTime(run.start_time, manifest_path.string() + ": key 'start_time'");
-  if (!run.end_time.empty()) ParseUtcTime(run.end_time, manifest_path.string() + ": key 'end_time'");
+  const double started = ParseUtcTime(run.start_time, manifest_path.string() + ": key 'start_time'");
+  if (!run.end_time.empty() &&
+      ParseUtcTime(run.end_time, manifest_path.string() + ": key 'end_time'") < started) {
+    throw Error(manifest_path.string() + ": key 'end_time': " + run.end_time + " is before start_time " +
+                run.start_time);
+  }
   if (manifest.contains("machine")) {
     const JsonReader machine(m.Get("machine"), manifest_path.string() + ": key 'machine'");
     // Both keys are optional: MachineDescription() leaves out what the machine does not report.
@@ -425,7 +477,7 @@ RunRecord LoadRun(const fs::path& dir, const SceneOutline& outline) {
   // The run's own episode cap if its manifest records it (jobs since this key existed), else the
   // scene's or the report's --episode-steps.
   run.max_episode_steps = manifest.contains("max_episode_steps")
-                              ? m.Integer("max_episode_steps", 1)
+                              ? std::min<std::int64_t>(m.Integer("max_episode_steps", 1), kMaxSteps)
                               : outline.max_episode_steps;
   run.episodes = ReadEpisodes(dir / "episodes.csv", run.max_episode_steps);
   run.updates = ReadUpdates(dir / "updates.csv");

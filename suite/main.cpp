@@ -1,6 +1,7 @@
 // retractbench: the command line. Thin by design: every command lives in commands/ and calls the
 // libraries; errors from bad input end with a message and exit code 2, never a crash.
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
 
 #include "commands/commands.h"
@@ -30,6 +31,10 @@ int main(int argc, char** argv) {
     // (CLI11's own codes, 105 and up, would read as crashes to a caller).
     return app.exit(e) == 0 ? 0 : 2;
   } catch (const rb::Error& e) {
+    std::cerr << "retractbench: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the user gave that cannot be read or written (its message names the path).
     std::cerr << "retractbench: error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

@@ -52,6 +52,12 @@ SuiteConfig LoadSuite(const std::filesystem::path& path) {
     if (seed < 0 || seed != static_cast<double>(static_cast<long long>(seed))) {
       throw Error(root.Where("seeds") + ": expected whole numbers >= 0");
     }
+    if (seed > 1e9) throw Error(root.Where("seeds") + ": expected seeds of at most 1e9");
+    if (std::find(s.seeds.begin(), s.seeds.end(), static_cast<std::uint64_t>(seed)) != s.seeds.end()) {
+      // Two jobs would share one run folder and one random stream.
+      throw Error(root.Where("seeds") + ": seed " + std::to_string(static_cast<long long>(seed)) +
+                  " listed twice (expected distinct seeds)");
+    }
     s.seeds.push_back(static_cast<std::uint64_t>(seed));
   }
   if (s.seeds.empty()) throw Error(root.Where("seeds") + ": expected at least one seed");

@@ -36,7 +36,7 @@ void AddCalibrate(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("calibrate", "Fit a backend's parameters to phantom measurements (Ceres)");
   cmd->add_option("--backend", opt->backend, "Tissue backend")->required();
   cmd->add_option("--measurements", opt->measurements, "Phantom measurement CSV")->required();
-  cmd->add_option("--out", opt->out, "Output parameter YAML")->required();
+  cmd->add_option("--out", opt->out, "Output parameter YAML")->required()->check(WritableFile());
   cmd->add_option("--parameters", opt->params, "Start parameters (default data/calibration/B.yaml)");
   cmd->add_option("--scene", opt->scene, "Scene YAML (default data/scenes/phantom-v1.yaml)");
   cmd->add_option("--max-iterations", opt->max_iterations, "Levenberg-Marquardt iterations")->capture_default_str()->check(CLI::Range(0, 100000));
@@ -45,7 +45,7 @@ void AddCalibrate(CLI::App& app) {
   cmd->add_option("--hold-steps", opt->hold_steps, "Env steps held at each displacement")->capture_default_str()->check(CLI::Range(0, 100000));
   cmd->add_option("--occlusion-mm", opt->occlusion_mm, "Markers this close to the grasp point are hidden under the jaws (left out), mm")->capture_default_str()->check(CLI::Range(0.0, 100.0));
   cmd->add_flag("--fixed-substeps", opt->fixed_substeps, "Never raise substeps for a stiffer fit (the fit stays within the start's stable range)");
-  cmd->add_option("--replay-out", opt->replay_out, "Also write the fitted backend's markers in the measurement format");
+  cmd->add_option("--replay-out", opt->replay_out, "Also write the fitted backend's markers in the measurement format")->check(WritableFile());
   cmd->add_flag("--json", opt->json, "Print one JSON object on stdout");
   cmd->callback([opt] {
     const Scene scene = SceneFromOption(opt->scene);
@@ -204,7 +204,7 @@ void AddPhantom(CLI::App& app) {
   phantom->require_subcommand(1);
   AddPhantomEquilibria(*phantom);
   CLI::App* cmd = phantom->add_subcommand("synthesize", "Run the protocol on the independent shell FEM reference");
-  cmd->add_option("--out", opt->out, "Output measurement CSV")->capture_default_str();
+  cmd->add_option("--out", opt->out, "Output measurement CSV")->capture_default_str()->check(WritableFile());
   cmd->add_option("--seed", opt->seed, "Seed of the tracking noise")->capture_default_str();
   cmd->add_option("--noise-mm", opt->noise_mm, "Tracking noise sigma per axis, mm")->capture_default_str()->check(CLI::Range(0.0, 10.0));
   cmd->add_option("--youngs-kpa", opt->youngs_kpa, "Young's modulus, kPa")->capture_default_str()->check(CLI::Range(1.0, 10000.0));

@@ -31,6 +31,11 @@ Parameters ParametersFromOption(const std::string& backend, const std::string& p
 // A scripted policy by name, or a trained policy from a run folder.
 std::unique_ptr<TaskPolicy> MakePolicyFromOption(const std::string& policy, bool greedy);
 
+// CLI11 checks of output options, run before any work (common/atomic_file.h): the folder is
+// created and written to once; a failure is an option error (status 2).
+CLI::Validator WritableDirectory();
+CLI::Validator WritableFile();
+
 // "x,y,z" in mm -> metres; throws rb::Error naming the option on bad input.
 Eigen::Vector3d ParseMillimetres(const std::string& text, const std::string& option);
 

@@ -15,7 +15,7 @@ void AddCompareBackendsCommand(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("compare-backends",
                                      "One fixed protocol on every backend, side by side");
-  cmd->add_option("--out", opt->out, "Output folder (CSV and Markdown)")->capture_default_str();
+  cmd->add_option("--out", opt->out, "Output folder (CSV and Markdown)")->capture_default_str()->check(WritableDirectory());
   cmd->add_option("--scene", opt->scene, "Scene YAML");
   cmd->add_flag("--json", opt->json, "Print the summary as one JSON object on stdout");
   cmd->callback([opt] {

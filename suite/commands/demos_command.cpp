@@ -24,7 +24,7 @@ void AddGenerate(CLI::App& demos) {
   cmd->add_option("--count", opt->count, "Episodes")->capture_default_str();
   cmd->add_option("--seed", opt->seed, "Seed of starts and the expert's choices")->capture_default_str();
   cmd->add_option("--backend", opt->backend, "Tissue backend")->capture_default_str();
-  cmd->add_option("--out", opt->out, "Output demonstration CSV")->required();
+  cmd->add_option("--out", opt->out, "Output demonstration CSV")->required()->check(WritableFile());
   cmd->add_option("--scene", opt->scene, "Scene YAML (default data/scenes/phantom-v1.yaml)");
   cmd->add_option("--parameters", opt->params, "Backend parameter YAML (default data/calibration/B.yaml)");
   cmd->callback([opt] {
@@ -61,7 +61,7 @@ void AddImport(CLI::App& demos) {
   CLI::App* dvrk = import->add_subcommand("dvrk", "dVRK PSM recordings (tip positions or joint values), one episode per CSV");
   dvrk->add_option("--csv", d->csv, "Recording CSV (repeat for more episodes)")->required();
   dvrk->add_option("--registration", d->registration, "Registration YAML (PSM base to scene frame)")->required();
-  dvrk->add_option("--out", d->out, "Output demonstration CSV")->required();
+  dvrk->add_option("--out", d->out, "Output demonstration CSV")->required()->check(WritableFile());
   dvrk->add_option("--backend", d->backend, "Tissue backend for the replay")->capture_default_str();
   dvrk->add_option("--step-s", d->step_s, "Recording time per task step, s (default: the backend's step)");
   dvrk->add_option("--scene", d->scene, "Scene YAML (default data/scenes/phantom-v1.yaml)");
@@ -102,7 +102,7 @@ void AddImport(CLI::App& demos) {
   auto m = std::make_shared<MlOptions>();
   CLI::App* ml = import->add_subcommand("mlagents", "Unity ML-Agents .demo file (Demonstration Recorder)");
   ml->add_option("file", m->file, ".demo file")->required();
-  ml->add_option("--out", m->out, "Output demonstration CSV")->required();
+  ml->add_option("--out", m->out, "Output demonstration CSV")->required()->check(WritableFile());
   ml->add_option("--backend", m->backend, "Tissue backend for the replay")->capture_default_str();
   ml->add_option("--units-per-m", m->units_per_m, "Observation length units per metre (100: cm)")->capture_default_str();
   ml->add_option("--scene", m->scene, "Scene YAML (default data/scenes/phantom-v1.yaml)");
@@ -132,7 +132,7 @@ void AddInspect(CLI::App& demos) {
   CLI::App* cmd = demos.add_subcommand("inspect", "Validate a demonstration file and summarise it");
   cmd->add_option("file", opt->file, "Demonstration CSV")->required();
   cmd->add_option("--scene", opt->scene, "Scene YAML (default data/scenes/phantom-v1.yaml)");
-  cmd->add_option("--png", opt->png, "Also write a top-view PNG of the paths");
+  cmd->add_option("--png", opt->png, "Also write a top-view PNG of the paths")->check(WritableFile());
   cmd->add_flag("--json", opt->json, "Print one JSON object on stdout");
   cmd->callback([opt] {
     const Scene scene = SceneFromOption(opt->scene);

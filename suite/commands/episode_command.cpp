@@ -64,9 +64,11 @@ void AddEpisodeCommand(CLI::App& app) {
                   "Seed of a stochastic policy (random, or a trained one without --greedy)")
       ->capture_default_str();
   cmd->add_option("--render", opt->render,
-                  "Write the camera image at the end (ROI and tumour mask outlined) to FILE.png");
+                  "Write the camera image at the end (ROI and tumour mask outlined) to FILE.png")
+      ->check(WritableFile());
   cmd->add_option("--trace", opt->trace,
-                  "Write one CSV row per step (tip in mm, gripper, reward, distances, strain) to FILE.csv");
+                  "Write one CSV row per step (tip in mm, gripper, reward, distances, strain) to FILE.csv")
+      ->check(WritableFile());
   cmd->add_flag("--json", opt->json, "Print one JSON object on stdout");
   cmd->callback([opt] {
     const Scene scene = SceneFromOption(opt->scene);

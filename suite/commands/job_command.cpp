@@ -1,6 +1,7 @@
 #include <iostream>
 
 #include "commands/commands.h"
+#include "retractbench/common/dir_lock.h"
 #include "retractbench/common/error.h"
 #include "retractbench/runner/job.h"
 
@@ -18,7 +19,7 @@ void AddJobCommand(CLI::App& app) {
   cmd->add_option("--suite", opt->suite, "Suite YAML")->required();
   cmd->add_option("--job", opt->job, "Job name, e.g. bullet-ppo-seed0");
   cmd->add_option("--index", opt->index, "Job index (a Slurm array task id)");
-  cmd->add_option("--runs", opt->runs, "Folder of run folders")->required();
+  cmd->add_option("--runs", opt->runs, "Folder of run folders")->required()->check(WritableDirectory());
   cmd->callback([opt] {
     const SuiteConfig suite = LoadSuite(opt->suite);
     const std::vector<SuiteJob> jobs = suite.Jobs();
@@ -35,6 +36,7 @@ void AddJobCommand(CLI::App& app) {
       }
       if (!job) throw Error("--job: no job '" + opt->job + "' in " + opt->suite);
     }
+    const DirLock lock(JobDir(opt->runs, *job));  // one process per job folder
     std::cerr << "job " << job->name() << ": start\n";
     const JobOutcome o = RunJob(suite, *job, opt->runs);
     std::cerr << "job " << job->name() << (o.skipped ? ": already done\n" : ": done\n");

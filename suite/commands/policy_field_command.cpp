@@ -26,7 +26,7 @@ void AddPolicyFieldCommand(CLI::App& app) {
       "policy-field", "Map a trained policy's expected tip motion over an x-z slice (CSV + figure)");
   cmd->add_option("--run", opt->run, "Run folder (its latest checkpoint) or a checkpoint file")
       ->required();
-  cmd->add_option("--out", opt->out, "Output folder: policy_field.csv and the figure")->required();
+  cmd->add_option("--out", opt->out, "Output folder: policy_field.csv and the figure")->required()->check(WritableDirectory());
   cmd->add_option("--y", opt->y_mm, "The slice's y, mm")->capture_default_str();
   cmd->add_option("--spacing", opt->spacing_mm, "Grid spacing, mm")
       ->capture_default_str()

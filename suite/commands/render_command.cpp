@@ -24,7 +24,7 @@ void AddRenderCommand(CLI::App& app) {
   cmd->add_option("--scene", opt->scene, "Scene YAML");
   cmd->add_option("--parameters", opt->params, "Backend parameter YAML");
   cmd->add_option("--seed", opt->seed, "Seed of the random policy")->capture_default_str();
-  cmd->add_option("--out", opt->out, "Output folder")->capture_default_str();
+  cmd->add_option("--out", opt->out, "Output folder")->capture_default_str()->check(WritableDirectory());
   cmd->callback([opt] {
     const Scene scene = SceneFromOption(opt->scene);
     const Eigen::Vector3d start = ParseMillimetres(opt->start, "--start");

@@ -22,7 +22,7 @@ void AddReportCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("report", "Write figures and tables from training run folders");
   cmd->add_option("RUNS_DIR", opt->runs, "Folder of run folders (<backend>-<algo>-seed<N>/)")
       ->required();
-  cmd->add_option("--out", opt->out, "Report folder (created; files in it are replaced)")->required();
+  cmd->add_option("--out", opt->out, "Report folder (created; files in it are replaced)")->required()->check(WritableDirectory());
   cmd->add_option("--scene", opt->scene, "Scene file for the fat outline (default: the shipped one)");
   cmd->add_option("--grid", opt->grid, "NXxNY evaluation grid, if not the scene's (e.g. 7x7)");
   cmd->add_option("--episode-steps", opt->episode_steps,

@@ -7,7 +7,9 @@
 #include "commands/commands.h"
 #include "retractbench/algorithms/train.h"
 #include "retractbench/common/atomic_file.h"
+#include "retractbench/common/dir_lock.h"
 #include "retractbench/common/error.h"
+#include "retractbench/demos/demo_file.h"
 #include "retractbench/reports/report.h"
 #include "retractbench/runner/executor.h"
 #include "retractbench/runner/job.h"
@@ -45,7 +47,7 @@ void AddRunCommand(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("run", "Run a benchmark suite: train, evaluate, report");
   cmd->add_option("--preset", opt->preset, "quick | paper | a suite YAML file")->capture_default_str();
-  cmd->add_option("--out", opt->out, "Output folder (runs/ and report/ inside)")->capture_default_str();
+  cmd->add_option("--out", opt->out, "Output folder (runs/ and report/ inside)")->capture_default_str()->check(WritableDirectory());
   cmd->add_option("--executor", opt->executor, "local | slurm")->capture_default_str();
   cmd->add_option("--jobs", opt->jobs, "Local workers (default: one per core)")->check(CLI::Range(0, 1024));
   cmd->add_option("--partition", opt->partition, "Slurm partition (default: the cluster's)");
@@ -55,7 +57,16 @@ void AddRunCommand(CLI::App& app) {
       throw Error("--executor: expected local or slurm, got '" + opt->executor + "'");
     }
     const SuiteConfig suite = LoadSuite(SuitePath(opt->preset));
+    // The demonstrations are read now: a missing or bad file would otherwise fail only inside
+    // the first GAIL job, after other jobs had run.
+    for (const SuiteAlgorithm& a : suite.algorithms) {
+      if (a.options.gail.enabled || a.options.behavioral_cloning.enabled) {
+        LoadDemonstrations(suite.demos_path, suite.LoadSuiteScene());
+        break;
+      }
+    }
     const std::filesystem::path out = opt->out, runs = out / "runs";
+    const DirLock lock(out);  // one `run` per output folder
     std::filesystem::create_directories(runs);
     WriteFileAtomic(out / "suite.yaml", ReadFile(suite.source));
     const size_t total = suite.Jobs().size();

@@ -6,6 +6,7 @@
 #include "retractbench/algorithms/demonstrations.h"
 #include "retractbench/algorithms/train.h"
 #include "retractbench/common/atomic_file.h"
+#include "retractbench/common/dir_lock.h"
 #include "retractbench/common/error.h"
 #include "retractbench/demos/demo_file.h"
 #include "retractbench/suite/manifest.h"
@@ -54,7 +55,7 @@ void AddTrainCommand(CLI::App& app) {
   cmd->add_option("--seed", opt->seed, "Seed")->capture_default_str();
   cmd->add_option("--steps", opt->steps, "Environment steps (default: the preset's max_steps)")
       ->check(CLI::Range(1LL, 1'000'000'000LL));
-  cmd->add_option("--out", opt->out, "Run folder (resumed if it holds a checkpoint)")->required();
+  cmd->add_option("--out", opt->out, "Run folder (resumed if it holds a checkpoint)")->required()->check(WritableDirectory());
   cmd->add_option("--demos", opt->demos, "Demonstrations for GAIL");
   cmd->add_option("--hyperparameters", opt->hyper,
                   "Hyperparameter YAML (default data/hyperparameters/TASK-ALGO.yaml)");
@@ -74,6 +75,7 @@ void AddTrainCommand(CLI::App& app) {
     if (options.gail.enabled || options.behavioral_cloning.enabled) demos = DemosFor(*opt, *env);
 
     const std::filesystem::path run_dir = opt->out;
+    const DirLock lock(run_dir);  // one training per run folder
     nlohmann::json manifest = MakeManifest(
         {"train", opt->task, opt->algo, opt->task == "retraction" ? opt->backend : "",
          opt->seed, static_cast<long long>(options.max_steps)});

@@ -160,5 +160,38 @@ TEST(HostileGnuplot, UnsafeFigureNamesAreRefused) {
   EXPECT_TRUE(FilesUnder(d.path()).empty());
 }
 
+// A gnuplot that exits 0 but leaves empty or truncated files (a full disk): no figure may keep
+// its final name, and no temporary may stay behind.
+TEST(HostileGnuplot, EmptyOrTruncatedOutputIsAnErrorAndLeavesNothing) {
+  TestDir d;
+  for (const std::string mode : {"empty", "truncated"}) {
+    const fs::path fake = d.path() / ("gnuplot-" + mode);
+    WriteFileAtomic(fake, "#!/bin/sh\n"
+                          "prefix=$(echo \"$2\" | sed \"s/out_prefix='\\(.*\\)'/\\1/\"); name=$(basename \"$3\" .gp)\n"
+                          "for e in svg png pdf; do : > \"$prefix$name.$e\"; done\n" +
+                              std::string(mode == "truncated" ? "printf '\\211PNG\\r\\n\\032\\n0123456789abcdef' > \"$prefix$name.png\"\n"
+                                                                "printf '%%PDF-1.5 x' > \"$prefix$name.pdf\"\n"
+                                                                "printf '<svg>' > \"$prefix$name.svg\"\n"
+                                                              : ""));
+    fs::permissions(fake, fs::perms::owner_all);
+    const fs::path out = d.path() / mode;
+    fs::create_directories(out);
+    Figure f;
+    f.name = "fig";
+    f.body = "plot x\n";
+    GnuplotOptions o;
+    o.executable = fake.string();
+    try {
+      RenderFigure(f, out, o);
+      FAIL() << mode << " output accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("empty or truncated"), std::string::npos) << e.what();
+    }
+    for (const std::string& file : FilesUnder(out)) {
+      EXPECT_TRUE(file == "fig.gp") << mode << ": " << file;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace rb
