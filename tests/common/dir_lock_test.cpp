@@ -103,7 +103,7 @@ TEST(Writable, StaleTemporariesOfDeadProcessesAreRemoved) {
   fs::create_directories(dir);
   const std::string dead = std::to_string(DeadPid()), alive = std::to_string(getpid());
   for (const std::string& f : {".tmp-" + dead + "-fig.png", "table.md.tmp." + dead, ".tmp-" + alive + "-fig.png",
-                               "table.md.tmp." + alive, "keep.csv"}) {
+                               "table.md.tmp." + alive, std::string("keep.csv")}) {
     WriteFileAtomic(dir / f, "x");
   }
   RemoveStaleTemporaries(dir);

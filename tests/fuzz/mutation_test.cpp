@@ -7,17 +7,22 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cctype>
 #include <cstring>
 #include <filesystem>
 #include <functional>
 #include <random>
 #include <regex>
+#include <sstream>
 
+#include "retractbench/algorithms/checkpoint.h"
 #include "retractbench/algorithms/classic_control.h"
 #include "retractbench/algorithms/options.h"
 #include "retractbench/algorithms/policy.h"
+#include "retractbench/algorithms/ppo.h"
 #include "retractbench/algorithms/train.h"
 #include "retractbench/backends/scene.h"
+#include "retractbench/backends/tissue.h"
 #include "retractbench/calibrate/measurements.h"
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
