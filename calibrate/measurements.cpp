@@ -260,6 +260,7 @@ void CheckAgainstScene(const PhantomMeasurements& m, const Scene& scene) {
                     Mm(t.displacement[k].norm()) + " mm, expected at most " + dmm +
                     " mm (the scene's workspace diagonal)");
       }
+      if (k >= t.markers.size()) continue;  // a protocol to replay carries no markers yet
       for (size_t i = 0; i < t.markers[k].size(); ++i) check_position(t.markers[k][i], step + " marker " + std::to_string(i));
     }
   }
