@@ -8,6 +8,7 @@
 
 #include "retractbench/backends/tissue.h"
 #include "retractbench/common/error.h"
+#include "retractbench/common/names.h"
 #include "retractbench/common/yaml_map.h"
 
 namespace rb {
@@ -124,7 +125,7 @@ SuiteConfig LoadSuite(const std::filesystem::path& path) {
   const YamlMap root = YamlMap::LoadFile(path);
   SuiteConfig s;
   s.source = path;
-  s.name = root.String("name");
+  s.name = CheckName(root.String("name"), root.Where("name"));  // Slurm job names, manifests
   s.scene_path = DataRelative(root.String("scene"));
   s.demos_path = DataRelative(root.String("demos"));
   s.steps = root.Integer("steps", 1000, 1'000'000'000);
@@ -146,6 +147,12 @@ SuiteConfig LoadSuite(const std::filesystem::path& path) {
   for (double seed : root.Numbers("seeds")) {
     if (seed < 0 || seed != static_cast<double>(static_cast<long long>(seed))) {
       throw Error(root.Where("seeds") + ": expected whole numbers >= 0");
+    }
+    if (seed > 1e9) throw Error(root.Where("seeds") + ": expected seeds of at most 1e9");
+    if (std::find(s.seeds.begin(), s.seeds.end(), static_cast<std::uint64_t>(seed)) != s.seeds.end()) {
+      // Two jobs would share one run folder and one random stream.
+      throw Error(root.Where("seeds") + ": seed " + std::to_string(static_cast<long long>(seed)) +
+                  " listed twice (expected distinct seeds)");
     }
     s.seeds.push_back(static_cast<std::uint64_t>(seed));
   }
