@@ -2,10 +2,9 @@
 
 #include <unistd.h>
 
-#include <regex>
-
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
+#include "retractbench/common/names.h"
 #include "retractbench/suite/exposure.h"
 #include "retractbench/suite/manifest.h"
 
@@ -13,12 +12,14 @@ namespace rb {
 namespace fs = std::filesystem;
 
 bool ExternalRunOptions::IsValid(std::string* why) const {
-  // The name reaches folder names, file names and gnuplot scripts of the report.
-  static const std::regex kName("[A-Za-z0-9_]{1,40}");
+  // The name reaches folder names, file names and gnuplot scripts of the report: the one names
+  // rule (common/names.h) that the report applies when it reads the manifest back.
   if (out.empty()) {
     *why = "out: expected a run folder path";
-  } else if (!std::regex_match(name, kName)) {
-    *why = "name: expected 1..40 letters, digits or '_' (it names report files), got \"" + name + "\"";
+  } else if (!IsValidName(name)) {
+    *why = "name: expected 1.." + std::to_string(kMaxNameLength) +
+           " characters of [a-z0-9_-], starting with a letter or digit (it names report files), got \"" +
+           ShownText(name) + "\"";
   } else if (name == "ppo" || name == "gail") {
     *why = "name: \"" + name + "\" is the suite's own algorithm; an external policy needs another name";
   } else if (episode_steps < 0 || episode_steps > 1000000) {

@@ -108,7 +108,7 @@ def test_policy_that_exits_nonzero_after_the_evaluation_fails(exe, tmp_path):
 
 
 @pytest.mark.parametrize("args,message", [
-    (["--name", "bad/name"], "name: expected 1..40 letters"),
+    (["--name", "bad/name"], "name: expected 1..64 characters of [a-z0-9_-]"),
     (["--name", "ppo"], "the suite's own algorithm"),
     (["--grid", "0x3"], "--grid: expected NXxNY"),
     (["--backend", "mujoco"], "mujoco"),

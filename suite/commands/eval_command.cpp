@@ -38,7 +38,7 @@ void AddEvalCommand(CLI::App& app) {
   cmd->add_option("--seed", opt->seed, "Seed of the action sampling (episode i: seed + i)")->capture_default_str();
   cmd->add_flag("--greedy", opt->greedy, "Most probable action instead of sampling (--run)");
   cmd->add_option("--out", opt->out, "--policy-cmd: the run folder to write, e.g. runs/bullet-mine-seed0");
-  cmd->add_option("--name", opt->name, "--policy-cmd: the policy's name in the report (letters, digits, _)")
+  cmd->add_option("--name", opt->name, "--policy-cmd: the policy's name in the report (lower-case letters, digits, _ and -)")
       ->capture_default_str();
   cmd->add_option("--policy-timeout", opt->policy_timeout, "--policy-cmd: seconds allowed per reply")
       ->capture_default_str();
