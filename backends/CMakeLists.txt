@@ -10,7 +10,14 @@ add_library(rb_backends
   parameters.cpp
   registry.cpp
   bullet/bullet_tissue.cpp
+  simbody/sheet_forces.cpp
 )
+# The Simbody backend's force loops (simbody/sheet_forces.cpp) vectorise only where GCC may
+# if-convert their min/max/select and call no libm for sqrt: neither flag changes a result (no
+# errno, no floating-point traps are used). No contraction into FMA, so a build with FMA computes
+# the same bits as one without.
+set_source_files_properties(simbody/sheet_forces.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
 
 # The Simbody backend is compiled as C++17: Simbody 3.7's index types (SimTK_DEFINE_UNIQUE_INDEX_TYPE)
 # make every `index == index` ambiguous under C++20's reversed comparison candidates (upstream

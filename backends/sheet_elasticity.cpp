@@ -145,25 +145,84 @@ double HingeValueAndGradient(const BendingHinge& h, const std::vector<Eigen::Vec
   return c;
 }
 
+namespace {
+// Hinges centred on the same node share its normal: MakeBendingHinges emits them consecutively
+// (up to four per node), and xl, xr, yd, yu and eps2 are functions of b alone. The end of the
+// run of hinges from `first` that share hinges[first]'s normal.
+size_t NormalRunEnd(const std::vector<BendingHinge>& hinges, size_t first) {
+  const BendingHinge& h0 = hinges[first];
+  size_t end = first + 1;
+  while (end < hinges.size()) {
+    const BendingHinge& h = hinges[end];
+    if (h.b != h0.b || h.xl != h0.xl || h.xr != h0.xr || h.yd != h0.yd || h.yu != h0.yu ||
+        h.eps2 != h0.eps2) {
+      break;
+    }
+    ++end;
+  }
+  return end;
+}
+}  // namespace
+
 double BendingEnergy(const std::vector<BendingHinge>& hinges, double rigidity,
                      const std::vector<Eigen::Vector3d>& x) {
   double energy = 0;
-  for (const BendingHinge& h : hinges) {
-    const double c = HingeValue(h, x);
-    energy += 0.5 * rigidity * h.weight * c * c;
+  for (size_t first = 0; first < hinges.size();) {
+    const size_t end = NormalRunEnd(hinges, first);
+    const BendingHinge& h0 = hinges[first];
+    const Eigen::Vector3d m = (x[h0.xr] - x[h0.xl]).cross(x[h0.yu] - x[h0.yd]);
+    const Eigen::Vector3d n = m / HingeNormalLength(h0, m);
+    for (size_t i = first; i < end; ++i) {
+      const BendingHinge& h = hinges[i];
+      const double c = n.dot(x[h.a] - 2 * x[h.b] + x[h.c]) - h.rest;
+      energy += 0.5 * rigidity * h.weight * c * c;
+    }
+    first = end;
   }
   return energy;
 }
 
 double AddBendingForces(const std::vector<BendingHinge>& hinges, double rigidity,
                         const std::vector<Eigen::Vector3d>& x, std::vector<Eigen::Vector3d>* f) {
+  // The sum over hinges of HingeValueAndGradient's forces, grouped by shared normal: the
+  // derivative through the normal is linear in each hinge's u (see there), so the run's hinges
+  // sum k c u into one vector U and the normal, its length and the cross products ty x U,
+  // U x tx are computed once per node instead of once per hinge (3 instead of 9 cross products
+  // for an interior node).
+  constexpr double kInvFade = 1.0 / (1 + kNormalFade * kNormalFade);
+  std::vector<Eigen::Vector3d>& out = *f;
   double energy = 0;
-  HingeGradient g;
-  for (const BendingHinge& h : hinges) {
-    const double k = rigidity * h.weight;
-    const double c = HingeValueAndGradient(h, x, &g);
-    for (int i = 0; i < g.count; ++i) (*f)[g.node[i]] -= (k * c) * g.g[i];
-    energy += 0.5 * k * c * c;
+  for (size_t first = 0; first < hinges.size();) {
+    const size_t end = NormalRunEnd(hinges, first);
+    const BendingHinge& h0 = hinges[first];
+    const Eigen::Vector3d tx = x[h0.xr] - x[h0.xl], ty = x[h0.yu] - x[h0.yd];
+    const Eigen::Vector3d m = tx.cross(ty);
+    const double len = HingeNormalLength(h0, m);
+    const Eigen::Vector3d n = m / len;
+    double kc_sum = 0;                                   // sum of k c over the run
+    Eigen::Vector3d kc_kappa = Eigen::Vector3d::Zero();  // sum of k c kappa
+    for (size_t i = first; i < end; ++i) {
+      const BendingHinge& h = hinges[i];
+      const double k = rigidity * h.weight;
+      const Eigen::Vector3d kappa = x[h.a] - 2 * x[h.b] + x[h.c];
+      const double c = n.dot(kappa) - h.rest;
+      const double kc = k * c;
+      out[h.a] -= kc * n;
+      out[h.c] -= kc * n;
+      kc_sum += kc;
+      kc_kappa += kc * kappa;
+      energy += 0.5 * k * c * c;
+    }
+    out[h0.b] += (2 * kc_sum) * n;
+    if (len > 0) {
+      const Eigen::Vector3d u = (kc_kappa - (n.dot(kc_kappa) * kInvFade) * n) / len;
+      const Eigen::Vector3d gx = ty.cross(u), gy = u.cross(tx);
+      out[h0.xr] -= gx;
+      out[h0.xl] += gx;
+      out[h0.yu] -= gy;
+      out[h0.yd] += gy;
+    }
+    first = end;
   }
   return energy;
 }

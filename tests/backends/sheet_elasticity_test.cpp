@@ -76,6 +76,31 @@ TEST_F(SheetElasticityTest, ForcesAreMinusTheGradientAndExertNoNetForceOrTorque)
   }
 }
 
+// AddBendingForces shares each node's normal among its hinges; it must sum to the per-hinge
+// exact gradients of HingeValueAndGradient, including on the border (one-sided normals).
+TEST_F(SheetElasticityTest, SharedNormalForcesEqualThePerHingeGradients) {
+  const std::vector<Eigen::Vector3d> x = Deformed();
+  const double rigidity = 1e-4;
+  std::vector<Eigen::Vector3d> shared(L_.size(), Eigen::Vector3d::Zero());
+  const double e = AddBendingForces(hinges_, rigidity, x, &shared);
+  std::vector<Eigen::Vector3d> each(L_.size(), Eigen::Vector3d::Zero());
+  double e_each = 0;
+  HingeGradient g;
+  for (const BendingHinge& h : hinges_) {
+    const double k = rigidity * h.weight;
+    const double c = HingeValueAndGradient(h, x, &g);
+    for (int i = 0; i < g.count; ++i) each[g.node[i]] -= (k * c) * g.g[i];
+    e_each += 0.5 * k * c * c;
+  }
+  EXPECT_DOUBLE_EQ(e, e_each);
+  double scale = 0;
+  for (const Eigen::Vector3d& fi : each) scale = std::max(scale, fi.norm());
+  ASSERT_GT(scale, 0);
+  for (int i = 0; i < L_.size(); ++i) {
+    EXPECT_LT((shared[i] - each[i]).norm(), 1e-12 * scale) << "node " << i;
+  }
+}
+
 // Where the sheet folds flat onto itself a node's tangents become parallel (m = 0): the normal
 // fades to zero there instead of flipping, so energy and forces stay finite and continuous.
 TEST_F(SheetElasticityTest, NormalsFadeInAFoldAndForcesStayFinite) {

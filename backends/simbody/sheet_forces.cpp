@@ -1,0 +1,537 @@
+#include "simbody/sheet_forces.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include <Eigen/Geometry>
+
+#include "retractbench/backends/sheet_elasticity.h"
+#include "retractbench/common/error.h"
+
+namespace rb {
+
+namespace {
+
+constexpr double kGravity = 9.81;          // m/s^2, along -z
+constexpr double kMaxContactDepth = 10e-3;  // m: the contact push saturates beyond this depth
+constexpr double kYieldStrain = 2.0;        // link tension stops growing beyond this strain
+// The hinge normal's fade (sheet_elasticity.cpp, kNormalFade = 0.5): |n| = |m| / len with
+// len^2 = (|m|^2 + eps2) / (1 + fade^2).
+constexpr double kFadeFactor = 1.25;  // 1 + fade^2
+
+}  // namespace
+
+SheetForces::SheetForces(const FlapLattice& L, const Scene& scene, const SheetForceOptions& o)
+    : nx_(L.nx), ny_(L.ny), w_(L.nx + 2), o_(o) {
+  pad_ = 2 * w_ + 2;
+  const int rows = ny_ + 2;
+  const int total = 2 * pad_ + rows * w_;
+  begin_ = pad_ + w_;
+  end_ = pad_ + (ny_ + 1) * w_;
+  const int n = L.size();
+  padded_.resize(n);
+  for (int iy = 0; iy < ny_; ++iy) {
+    for (int ix = 0; ix < nx_; ++ix) padded_[L.Index(ix, iy)] = pad_ + (iy + 1) * w_ + ix + 1;
+  }
+  index_.assign(n, -1);
+  pinned_ = L.is_pinned;
+  driven_ = pinned_;
+  mass_ = L.mass;
+  const double max_mass = *std::max_element(L.mass.begin(), L.mass.end());
+  area_.resize(n);
+  z_ref_.resize(n);
+  fixed_ = L.draped;
+  for (int i = 0; i < n; ++i) {
+    area_[i] = L.mass[i] / max_mass;
+    z_ref_[i] = L.draped[i].z();
+  }
+
+  // Links: one class per padded offset; a border link carries half a cell's width of material,
+  // so it gets half the stiffness and damping (as its nodes get half the mass).
+  auto add = [&](const std::vector<FlapLink>& links, double k, double damping) {
+    if (k <= 0 && damping <= 0) return;
+    for (const FlapLink& l : links) {
+      int pa = padded_[l.a], pb = padded_[l.b];
+      if (pa > pb) std::swap(pa, pb);
+      const int offset = pb - pa;
+      auto it = std::find_if(links_.begin(), links_.end(),
+                             [&](const LinkClass& c) { return c.offset == offset; });
+      if (it == links_.end()) {
+        LinkClass c;
+        c.offset = offset;
+        c.rest.assign(total, 1.0);
+        c.half_rest.assign(total, 0.5);
+        c.yield_rest.assign(total, kYieldStrain);
+        c.k.assign(total, 0.0);
+        c.c.assign(total, 0.0);
+        links_.push_back(std::move(c));
+        it = links_.end() - 1;
+      }
+      if (it->k[pa] != 0 || it->c[pa] != 0) {
+        throw Error("simbody: internal error: two links at one lattice offset");
+      }
+      const double w = LinkShare(L, l);
+      it->rest[pa] = l.rest;
+      it->half_rest[pa] = 0.5 * l.rest;
+      it->yield_rest[pa] = kYieldStrain * l.rest;
+      it->k[pa] = w * k;
+      it->c[pa] = w * damping;
+    }
+  };
+  add(L.stretch, o.stretch_stiffness, o.link_damping);
+  add(L.shear, o.shear_stiffness, o.link_damping);
+  add(L.bend, o.bend_stiffness, 0.0);
+  for (const LinkClass& c : links_) {
+    if (c.offset > 2 * w_) throw Error("simbody: internal error: a link longer than two rows");
+  }
+
+  // Hinges: x, y, diagonal and anti-diagonal triples a - b - c, as MakeBendingHinges makes them.
+  hinge_offset_[0] = 1;
+  hinge_offset_[1] = w_;
+  hinge_offset_[2] = w_ + 1;
+  hinge_offset_[3] = w_ - 1;
+  for (int d = 0; d < kDirections; ++d) {
+    hinge_k_[d].assign(total, 0.0);
+    hinge_rest_[d].assign(total, 0.0);
+  }
+  eps2_.assign(total, 1.0);
+  bending_ = o.plate_bending > 0;
+  for (const BendingHinge& h : MakeBendingHinges(L)) {
+    const int pb = padded_[h.b];
+    const int offset = std::abs(padded_[h.c] - pb);
+    const int d = int(std::find(hinge_offset_, hinge_offset_ + kDirections, offset) - hinge_offset_);
+    const int ix = h.b % nx_, iy = h.b / nx_;
+    const bool regular =
+        d < kDirections && padded_[h.a] - pb == pb - padded_[h.c] &&
+        h.xl == L.Index(std::max(ix - 1, 0), iy) && h.xr == L.Index(std::min(ix + 1, nx_ - 1), iy) &&
+        h.yd == L.Index(ix, std::max(iy - 1, 0)) && h.yu == L.Index(ix, std::min(iy + 1, ny_ - 1));
+    if (!regular || hinge_k_[d][pb] != 0) {
+      throw Error("simbody: internal error: a bending hinge off the lattice stencil");
+    }
+    hinge_k_[d][pb] = o.plate_bending * h.weight;
+    hinge_rest_[d][pb] = h.rest;
+    eps2_[pb] = h.eps2;
+  }
+
+  kidney_ = scene.kidney;
+  inv_a_ = scene.kidney.semi_axes.cwiseInverse();
+  inv_a2_ = inv_a_.cwiseProduct(inv_a_);
+  a_min_ = scene.kidney.semi_axes.minCoeff();
+  tumour_ = scene.tumour;
+
+  for (int j = 0; j < 3; ++j) {
+    for (auto* a : {&x_[j], &v_[j], &f_[j], &t_[j], &n_[j], &b_[j], &gx_[j], &gy_[j]}) {
+      a->assign(total, 0.0);
+    }
+    for (int d = 0; d < kDirections; ++d) kcn_[d][j].assign(total, 0.0);
+  }
+}
+
+void SheetForces::SetIndex(const std::vector<int>& index) {
+  if (index.size() != index_.size()) throw Error("simbody: internal error: index size");
+  index_ = index;
+}
+
+void SheetForces::Gather(const double* q, const double* u) const {
+  for (size_t i = 0; i < index_.size(); ++i) {
+    const int p = padded_[i], k = index_[i];
+    for (int j = 0; j < 3; ++j) {
+      x_[j][p] = k < 0 ? fixed_[i][j] : q[k + j];
+      v_[j][p] = k < 0 || !u ? 0.0 : u[k + j];
+    }
+  }
+  // Ghosts: a copy of the border node beside them (the one-sided normal there), velocity 0.
+  const int w = w_;
+  for (int j = 0; j < 3; ++j) {
+    double* x = x_[j].data();
+    for (int iy = 0; iy < ny_; ++iy) {
+      const int row = pad_ + (iy + 1) * w;
+      x[row] = x[row + 1];
+      x[row + nx_ + 1] = x[row + nx_];
+    }
+    const int bottom = pad_ + w, top = pad_ + ny_ * w;
+    for (int ix = 0; ix < nx_ + 2; ++ix) {
+      x[bottom - w + ix] = x[bottom + ix];
+      x[top + w + ix] = x[top + ix];
+    }
+  }
+}
+
+void SheetForces::AddSprings(const LinkClass& l) const {
+  const int begin = begin_, end = end_;
+  const int off = l.offset;
+  const double* __restrict xx = x_[0].data();
+  const double* __restrict xy = x_[1].data();
+  const double* __restrict xz = x_[2].data();
+  const double* __restrict vx = v_[0].data();
+  const double* __restrict vy = v_[1].data();
+  const double* __restrict vz = v_[2].data();
+  const double* __restrict rest = l.rest.data();
+  const double* __restrict half = l.half_rest.data();
+  const double* __restrict yield = l.yield_rest.data();
+  const double* __restrict k = l.k.data();
+  const double* __restrict c = l.c.data();
+  double* __restrict tx = t_[0].data();
+  double* __restrict ty = t_[1].data();
+  double* __restrict tz = t_[2].data();
+  #pragma GCC ivdep
+  for (int p = begin; p < end; ++p) {
+    const double dx = xx[p + off] - xx[p], dy = xy[p + off] - xy[p], dz = xz[p + off] - xz[p];
+    const double len2 = dx * dx + dy * dy + dz * dz;
+    // A link squeezed below half its rest length pushes like -k d (its transverse stiffness
+    // k (rest / len - 1) would grow without bound and blew the explicit integration up); beyond
+    // kYieldStrain the tension stops growing (the sheet yields): a link pulled to 6x its length
+    // otherwise stored enough energy to fling the released flap through the kidney.
+    const double inv_len = 1.0 / std::max(std::sqrt(len2), half[p]);
+    double t = k[p] * std::min(1.0 - rest[p] * inv_len, yield[p] * inv_len);
+    const double dvx = vx[p + off] - vx[p], dvy = vy[p + off] - vy[p], dvz = vz[p + off] - vz[p];
+    t += c[p] * (dvx * dx + dvy * dy + dvz * dz) * inv_len * inv_len;
+    t = len2 < 1e-24 ? 0.0 : t;
+    tx[p] = t * dx;
+    ty[p] = t * dy;
+    tz[p] = t * dz;
+  }
+  for (int j = 0; j < 3; ++j) {
+    double* __restrict f = f_[j].data();
+    const double* __restrict t = t_[j].data();
+    #pragma GCC ivdep
+    for (int p = begin; p < end; ++p) f[p] += t[p];
+    double* __restrict fb = f_[j].data() + off;
+    #pragma GCC ivdep
+    for (int p = begin; p < end; ++p) fb[p] -= t[p];
+  }
+}
+
+// The forces of AddBendingForces (sheet_elasticity.cpp), per node with the normal shared by its
+// four hinge directions: -k c n on the hinge's ends, +2 k c n on its middle, and the derivative
+// through the normal, U = sum k c (I - n n^T / (1 + fade^2)) kappa / len, as ty x U on x_xr
+// (minus on x_xl) and U x tx on x_yu (minus on x_yd).
+void SheetForces::AddBending() const {
+  const int begin = begin_, end = end_;
+  const int w = w_;
+  const double* __restrict xx = x_[0].data();
+  const double* __restrict xy = x_[1].data();
+  const double* __restrict xz = x_[2].data();
+  const double* __restrict eps2 = eps2_.data();
+  double* __restrict nx = n_[0].data();
+  double* __restrict ny = n_[1].data();
+  double* __restrict nz = n_[2].data();
+  double* __restrict bx = b_[0].data();
+  double* __restrict by = b_[1].data();
+  double* __restrict bz = b_[2].data();
+  double* __restrict gxx = gx_[0].data();
+  double* __restrict gxy = gx_[1].data();
+  double* __restrict gxz = gx_[2].data();
+  #pragma GCC ivdep
+  for (int p = begin; p < end; ++p) {
+    const double tx0 = xx[p + 1] - xx[p - 1], tx1 = xy[p + 1] - xy[p - 1], tx2 = xz[p + 1] - xz[p - 1];
+    const double ty0 = xx[p + w] - xx[p - w], ty1 = xy[p + w] - xy[p - w], ty2 = xz[p + w] - xz[p - w];
+    const double m0 = tx1 * ty2 - tx2 * ty1, m1 = tx2 * ty0 - tx0 * ty2, m2 = tx0 * ty1 - tx1 * ty0;
+    const double len = std::sqrt((m0 * m0 + m1 * m1 + m2 * m2 + eps2[p]) / kFadeFactor);
+    const double inv_len = 1.0 / len;
+    nx[p] = m0 * inv_len;
+    ny[p] = m1 * inv_len;
+    nz[p] = m2 * inv_len;
+  }
+  // kc and k c kappa summed over the four directions, one direction at a time (each loop a
+  // plain stream over the arrays).
+  std::vector<double>& s = t_[0];  // sum of k c
+  std::vector<double>* kk = gy_;   // sum of k c kappa: gy_ is free until the last pass
+  std::fill(s.begin(), s.end(), 0.0);
+  for (int j = 0; j < 3; ++j) std::fill(kk[j].begin(), kk[j].end(), 0.0);
+  for (int d = 0; d < kDirections; ++d) {
+    const int o = hinge_offset_[d];
+    const double* __restrict k = hinge_k_[d].data();
+    const double* __restrict rest = hinge_rest_[d].data();
+    double* __restrict sum = s.data();
+    double* __restrict k0 = kk[0].data();
+    double* __restrict k1 = kk[1].data();
+    double* __restrict k2 = kk[2].data();
+    double* __restrict c0 = kcn_[d][0].data();
+    double* __restrict c1 = kcn_[d][1].data();
+    double* __restrict c2 = kcn_[d][2].data();
+    #pragma GCC ivdep
+    for (int p = begin; p < end; ++p) {
+      const double a0 = xx[p - o] - 2 * xx[p] + xx[p + o];
+      const double a1 = xy[p - o] - 2 * xy[p] + xy[p + o];
+      const double a2 = xz[p - o] - 2 * xz[p] + xz[p + o];
+      const double c = nx[p] * a0 + ny[p] * a1 + nz[p] * a2 - rest[p];
+      const double kc = k[p] * c;
+      sum[p] += kc;
+      k0[p] += kc * a0;
+      k1[p] += kc * a1;
+      k2[p] += kc * a2;
+      c0[p] = kc * nx[p];
+      c1[p] = kc * ny[p];
+      c2[p] = kc * nz[p];
+    }
+  }
+  {
+    const double* __restrict sum = s.data();
+    double* __restrict k0 = kk[0].data();
+    double* __restrict k1 = kk[1].data();
+    double* __restrict k2 = kk[2].data();
+    #pragma GCC ivdep
+    for (int p = begin; p < end; ++p) {
+      const double tx0 = xx[p + 1] - xx[p - 1], tx1 = xy[p + 1] - xy[p - 1], tx2 = xz[p + 1] - xz[p - 1];
+      const double ty0 = xx[p + w] - xx[p - w], ty1 = xy[p + w] - xy[p - w], ty2 = xz[p + w] - xz[p - w];
+      const double m0 = tx1 * ty2 - tx2 * ty1, m1 = tx2 * ty0 - tx0 * ty2, m2 = tx0 * ty1 - tx1 * ty0;
+      const double len = std::sqrt((m0 * m0 + m1 * m1 + m2 * m2 + eps2[p]) / kFadeFactor);
+      const double inv_len = 1.0 / len;
+      bx[p] = 2 * sum[p] * nx[p];
+      by[p] = 2 * sum[p] * ny[p];
+      bz[p] = 2 * sum[p] * nz[p];
+      const double nk = (nx[p] * k0[p] + ny[p] * k1[p] + nz[p] * k2[p]) / kFadeFactor;
+      const double u0 = (k0[p] - nk * nx[p]) * inv_len;
+      const double u1 = (k1[p] - nk * ny[p]) * inv_len;
+      const double u2 = (k2[p] - nk * nz[p]) * inv_len;
+      gxx[p] = ty1 * u2 - ty2 * u1;
+      gxy[p] = ty2 * u0 - ty0 * u2;
+      gxz[p] = ty0 * u1 - ty1 * u0;
+      // gy = u x tx, written over kk (read above for this p only).
+      k0[p] = u1 * tx2 - u2 * tx1;
+      k1[p] = u2 * tx0 - u0 * tx2;
+      k2[p] = u0 * tx1 - u1 * tx0;
+    }
+  }
+  // Sum into the forces, one stencil term at a time.
+  for (int j = 0; j < 3; ++j) {
+    double* __restrict f = f_[j].data();
+    const double* __restrict b = b_[j].data();
+    const double* __restrict gx = gx_[j].data();
+    const double* __restrict gy = gy_[j].data();
+    #pragma GCC ivdep
+    for (int p = begin; p < end; ++p) f[p] += b[p];
+    for (int d = 0; d < kDirections; ++d) {
+      const int o = hinge_offset_[d];
+      const double* __restrict c = kcn_[d][j].data();
+      double* __restrict fa = f_[j].data() - o;
+      #pragma GCC ivdep
+      for (int p = begin; p < end; ++p) fa[p] -= c[p];
+      double* __restrict fc = f_[j].data() + o;
+      #pragma GCC ivdep
+      for (int p = begin; p < end; ++p) fc[p] -= c[p];
+    }
+    double* __restrict fr = f_[j].data() + 1;
+    #pragma GCC ivdep
+    for (int p = begin; p < end; ++p) fr[p] -= gx[p];
+    double* __restrict fl = f_[j].data() - 1;
+    #pragma GCC ivdep
+    for (int p = begin; p < end; ++p) fl[p] += gx[p];
+    double* __restrict fu = f_[j].data() + w;
+    #pragma GCC ivdep
+    for (int p = begin; p < end; ++p) fu[p] -= gy[p];
+    double* __restrict fd = f_[j].data() - w;
+    #pragma GCC ivdep
+    for (int p = begin; p < end; ++p) fd[p] += gy[p];
+  }
+}
+
+void SheetForces::FoldGhosts(std::vector<double>* f3) const {
+  const int w = w_;
+  for (int j = 0; j < 3; ++j) {
+    double* f = f3[j].data();
+    for (int iy = 0; iy < ny_; ++iy) {
+      const int row = pad_ + (iy + 1) * w;
+      f[row + 1] += f[row];
+      f[row + nx_] += f[row + nx_ + 1];
+    }
+    const int bottom = pad_ + w, top = pad_ + ny_ * w;
+    for (int ix = 1; ix <= nx_; ++ix) {
+      f[bottom + ix] += f[bottom - w + ix];
+      f[top + ix] += f[top + w + ix];
+    }
+  }
+}
+
+// Penalty contact of one node against the kidney ellipsoid and the tumour sphere. The elastic part
+// is the exact gradient of 0.5*k*delta^2 (delta = offset - distance), so the potential energy and
+// the force agree and LocalEnergyMinimizer converges. The ellipsoid distance is Quilez's
+// first-order estimate k0*(k0-1)/k1 (k0 = |p/a|, k1 = |p/a^2|), exact on the surface and within
+// microns at the millimetre offsets used here. Adds the force on the node to *f and returns the
+// elastic energy.
+double SheetForces::Contact(int node, const Eigen::Vector3d& x, const Eigen::Vector3d& v,
+                            Eigen::Vector3d* f) const {
+  double energy = 0;
+  // Penalty per unit area: a node carrying half a cell of flap presses with half the stiffness.
+  const double kc = o_.contact_stiffness * area_[node], cc = o_.contact_damping * area_[node];
+  auto respond = [&](double delta, const Eigen::Vector3d& grad) {
+    // grad: gradient of the distance; |grad| = 1 on the surface.
+    const double gn = grad.norm();
+    const Eigen::Vector3d n = grad / gn;
+    const double vn = v.dot(n);
+    // Deep inside the ellipsoid the distance estimate's gradient grows like 1/|p| (its angular
+    // part), and a node dragged or flung that deep was kicked out at tens of m/s. Past
+    // kMaxContactDepth the elastic push stays at its value there; a resting node is microns deep.
+    const double elastic = kc * std::min(delta * gn, kMaxContactDepth);
+    const double fn = std::max(elastic - cc * vn, 0.0);
+    const Eigen::Vector3d vt = v - vn * n;
+    // Below the slip speed regularised friction is a damper c = mu f_n / v_s. Where the flap is
+    // pressed hard (taut over the tumour) c h / m exceeded 2, explicit Euler flipped the
+    // tangential velocity every substep and the "rest" kept a steady chatter (~1 mm/s). Capping
+    // c at 0.5 m / h lets friction at most halve a node's sliding speed per substep: it still
+    // stops the node, without overshooting.
+    const double c_t =
+        std::min(o_.friction * fn / std::sqrt(vt.squaredNorm() + o_.slip_speed * o_.slip_speed),
+                 o_.max_friction_rate * mass_[node]);
+    *f += fn * n - c_t * vt;
+    energy += 0.5 * kc * delta * delta;
+  };
+  {
+    const Eigen::Vector3d p = x - kidney_.centre;
+    // Multiplications by precomputed 1/a, 1/a^2: nine divisions per node were a fifth of this.
+    const Eigen::Vector3d w = p.cwiseProduct(inv_a_);
+    const double k0 = w.norm();
+    // The level-k0 ellipsoid lies at least (k0 - 1) * min(a) outside the kidney: cheap rejection.
+    if (k0 > 1e-9 && (k0 - 1) * a_min_ < o_.contact_offset) {
+      const Eigen::Vector3d w1 = w.cwiseProduct(inv_a_);   // p / a^2
+      // p / a^4. (Until 2026-12-16 this was p / a^3, so the contact force was not the gradient
+      // of its energy: about 5% off in direction near the surface, found by this file's test.)
+      const Eigen::Vector3d w2 = w1.cwiseProduct(inv_a2_);
+      const double k1 = w1.norm();
+      const double inv_k1 = 1.0 / k1;
+      const double d = k0 * (k0 - 1) * inv_k1;
+      const double delta = o_.contact_offset - d;
+      if (delta > 0) {
+        const Eigen::Vector3d grad =
+            ((2 * k0 - 1) * (k1 / k0) * w1 - k0 * (k0 - 1) * inv_k1 * w2) * (inv_k1 * inv_k1);
+        respond(delta, grad);
+      }
+    }
+  }
+  {
+    const Eigen::Vector3d p = x - tumour_.centre;
+    const double reach = tumour_.radius + o_.contact_offset;
+    const double r2 = p.squaredNorm();
+    if (r2 < reach * reach && r2 > 1e-24) {
+      const double r = std::sqrt(r2);
+      respond(o_.contact_offset - (r - tumour_.radius), p / r);
+    }
+  }
+  return energy;
+}
+
+void SheetForces::AddForces(const double* q, const double* u, double* out) const {
+  Gather(q, u);
+  for (int j = 0; j < 3; ++j) std::fill(f_[j].begin(), f_[j].end(), 0.0);
+  if (bending_) AddBending();
+  for (const LinkClass& l : links_) AddSprings(l);
+  FoldGhosts(f_);
+  for (size_t i = 0; i < index_.size(); ++i) {
+    if (driven_[i]) continue;
+    const int p = padded_[i];
+    const Eigen::Vector3d x(x_[0][p], x_[1][p], x_[2][p]);
+    const Eigen::Vector3d v(v_[0][p], v_[1][p], v_[2][p]);
+    Eigen::Vector3d f = Eigen::Vector3d(f_[0][p], f_[1][p], f_[2][p]) - o_.mass_damping * mass_[i] * v;
+    f.z() -= mass_[i] * kGravity;
+    Contact(int(i), x, v, &f);
+    double* o = out + index_[i];
+    o[0] += f.x();
+    o[1] += f.y();
+    o[2] += f.z();
+  }
+}
+
+double SheetForces::PotentialEnergy(const double* q) const {
+  const int begin = begin_, end = end_;
+  Gather(q, nullptr);
+  double e = 0;
+  for (const LinkClass& l : links_) {
+    for (int p = begin; p < end; ++p) {
+      if (l.k[p] == 0) continue;
+      const Eigen::Vector3d d(x_[0][p + l.offset] - x_[0][p], x_[1][p + l.offset] - x_[1][p],
+                              x_[2][p + l.offset] - x_[2][p]);
+      const double stretch = d.norm() - l.rest[p];
+      const double yield = l.yield_rest[p];
+      e += stretch < yield ? 0.5 * l.k[p] * stretch * stretch
+                           : l.k[p] * yield * (stretch - 0.5 * yield);
+    }
+  }
+  if (bending_) {
+    const int w = w_;
+    for (int p = begin; p < end; ++p) {
+      const Eigen::Vector3d tx(x_[0][p + 1] - x_[0][p - 1], x_[1][p + 1] - x_[1][p - 1],
+                               x_[2][p + 1] - x_[2][p - 1]);
+      const Eigen::Vector3d ty(x_[0][p + w] - x_[0][p - w], x_[1][p + w] - x_[1][p - w],
+                               x_[2][p + w] - x_[2][p - w]);
+      const Eigen::Vector3d m = tx.cross(ty);
+      const Eigen::Vector3d n = m / std::sqrt((m.squaredNorm() + eps2_[p]) / kFadeFactor);
+      for (int d = 0; d < kDirections; ++d) {
+        const double k = hinge_k_[d][p];
+        if (k == 0) continue;
+        const int o = hinge_offset_[d];
+        const Eigen::Vector3d kappa(x_[0][p - o] - 2 * x_[0][p] + x_[0][p + o],
+                                    x_[1][p - o] - 2 * x_[1][p] + x_[1][p + o],
+                                    x_[2][p - o] - 2 * x_[2][p] + x_[2][p + o]);
+        const double c = n.dot(kappa) - hinge_rest_[d][p];
+        e += 0.5 * k * c * c;
+      }
+    }
+  }
+  Eigen::Vector3d unused = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < index_.size(); ++i) {
+    if (driven_[i]) continue;
+    const int p = padded_[i];
+    const Eigen::Vector3d x(x_[0][p], x_[1][p], x_[2][p]);
+    // Height relative to the draped guess: the same gradient, but energies near rest stay small
+    // so the minimiser's line search can resolve the tiny differences it compares.
+    e += mass_[i] * kGravity * (x.z() - z_ref_[i]);
+    e += Contact(int(i), x, Eigen::Vector3d::Zero(), &unused);
+  }
+  return e;
+}
+
+double SheetForces::MaxOmegaSquaredBound() const {
+  const int begin = begin_, end = end_;
+  // Gershgorin: twice the summed stiffness of a node's links, its hinges' Gauss-Newton rows
+  // (D w g g^T with g = (1, -2, 1) along n: rows 4k, 8k, 4k) and its contact stiffness, over its
+  // mass.
+  const int total = int(x_[0].size());
+  std::vector<double> k_sum(total, 0.0);
+  for (const LinkClass& l : links_) {
+    for (int p = begin; p < end; ++p) {
+      k_sum[p] += 2 * l.k[p];
+      k_sum[p + l.offset] += 2 * l.k[p];
+    }
+  }
+  if (bending_) {
+    for (int d = 0; d < kDirections; ++d) {
+      const int o = hinge_offset_[d];
+      for (int p = begin; p < end; ++p) {
+        const double k = hinge_k_[d][p];
+        k_sum[p - o] += 4 * k;
+        k_sum[p] += 8 * k;
+        k_sum[p + o] += 4 * k;
+      }
+    }
+  }
+  double w2 = 0;
+  for (size_t i = 0; i < index_.size(); ++i) {
+    if (pinned_[i]) continue;
+    w2 = std::max(w2, (k_sum[padded_[i]] + o_.contact_stiffness * area_[i]) / mass_[i]);
+  }
+  return w2;
+}
+
+double SheetForces::MaxDampingRate() const {
+  const int begin = begin_, end = end_;
+  const int total = int(x_[0].size());
+  std::vector<double> c_sum(total, 0.0);
+  for (const LinkClass& l : links_) {
+    for (int p = begin; p < end; ++p) {
+      c_sum[p] += 2 * l.c[p];
+      c_sum[p + l.offset] += 2 * l.c[p];
+    }
+  }
+  double gamma = 0;
+  for (size_t i = 0; i < index_.size(); ++i) {
+    if (pinned_[i]) continue;
+    // Friction adds at most max_friction_rate (see Contact) on top of the linear dampers.
+    gamma = std::max(gamma, (c_sum[padded_[i]] + o_.contact_damping * area_[i]) / mass_[i] +
+                                o_.mass_damping + o_.max_friction_rate);
+  }
+  return gamma;
+}
+
+}  // namespace rb
