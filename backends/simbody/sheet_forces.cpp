@@ -22,6 +22,20 @@ constexpr double kFadeFactor = 1.25;  // 1 + fade^2
 
 }  // namespace
 
+// The three stencil kernels are also compiled for AVX2 and picked at load time where the CPU has
+// it (4 doubles per instruction instead of SSE2's 2). Both clones compute the same bits: the
+// loops are element-wise IEEE operations (add, multiply, divide, sqrt, min, max, select), with
+// no reduction the compiler could reorder and no contraction into FMA (-ffp-contract=off).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define RB_STENCIL_KERNEL __attribute__((target_clones("avx2", "default")))
+#else
+#define RB_STENCIL_KERNEL
+#endif
+
+namespace {
+
+}  // namespace
+
 SheetForces::SheetForces(const FlapLattice& L, const Scene& scene, const SheetForceOptions& o)
     : nx_(L.nx), ny_(L.ny), w_(L.nx + 2), o_(o) {
   pad_ = 2 * w_ + 2;
@@ -120,12 +134,14 @@ SheetForces::SheetForces(const FlapLattice& L, const Scene& scene, const SheetFo
   a_min_ = scene.kidney.semi_axes.minCoeff();
   tumour_ = scene.tumour;
 
+  // Scratch; the stencils read zeros outside the lattice rows.
+  t_.resize(links_.size());
   for (int j = 0; j < 3; ++j) {
-    for (auto* a : {&x_[j], &v_[j], &f_[j], &t_[j], &n_[j], &b_[j], &gx_[j], &gy_[j]}) {
-      a->assign(total, 0.0);
-    }
-    for (int d = 0; d < kDirections; ++d) kcn_[d][j].assign(total, 0.0);
+    for (auto* a : {&x_[j], &v_[j], &f_[j], &n_[j], &gx_[j], &gy_[j]}) a->assign(total, 0.0);
+    for (auto& t : t_) t[j].assign(total, 0.0);
   }
+  for (auto& kc : kc_) kc.assign(total, 0.0);
+  b_.assign(total, 0.0);
 }
 
 void SheetForces::SetIndex(const std::vector<int>& index) {
@@ -158,7 +174,9 @@ void SheetForces::Gather(const double* q, const double* u) const {
   }
 }
 
-void SheetForces::AddSprings(const LinkClass& l) const {
+// Each link's force on its first node, t (x_b - x_a), into t (three arrays); SumForces adds it
+// to a and subtracts it from b.
+RB_STENCIL_KERNEL void SheetForces::LinkForces(const LinkClass& l, std::vector<double>* t3) const {
   const int begin = begin_, end = end_;
   const int off = l.offset;
   const double* __restrict xx = x_[0].data();
@@ -172,10 +190,10 @@ void SheetForces::AddSprings(const LinkClass& l) const {
   const double* __restrict yield = l.yield_rest.data();
   const double* __restrict k = l.k.data();
   const double* __restrict c = l.c.data();
-  double* __restrict tx = t_[0].data();
-  double* __restrict ty = t_[1].data();
-  double* __restrict tz = t_[2].data();
-  #pragma GCC ivdep
+  double* __restrict tx = t3[0].data();
+  double* __restrict ty = t3[1].data();
+  double* __restrict tz = t3[2].data();
+#pragma GCC ivdep
   for (int p = begin; p < end; ++p) {
     const double dx = xx[p + off] - xx[p], dy = xy[p + off] - xy[p], dz = xz[p + off] - xz[p];
     const double len2 = dx * dx + dy * dy + dz * dz;
@@ -192,139 +210,125 @@ void SheetForces::AddSprings(const LinkClass& l) const {
     ty[p] = t * dy;
     tz[p] = t * dz;
   }
-  for (int j = 0; j < 3; ++j) {
-    double* __restrict f = f_[j].data();
-    const double* __restrict t = t_[j].data();
-    #pragma GCC ivdep
-    for (int p = begin; p < end; ++p) f[p] += t[p];
-    double* __restrict fb = f_[j].data() + off;
-    #pragma GCC ivdep
-    for (int p = begin; p < end; ++p) fb[p] -= t[p];
-  }
 }
 
 // The forces of AddBendingForces (sheet_elasticity.cpp), per node with the normal shared by its
 // four hinge directions: -k c n on the hinge's ends, +2 k c n on its middle, and the derivative
 // through the normal, U = sum k c (I - n n^T / (1 + fade^2)) kappa / len, as ty x U on x_xr
-// (minus on x_xl) and U x tx on x_yu (minus on x_yd).
-void SheetForces::AddBending() const {
-  const int begin = begin_, end = end_;
-  const int w = w_;
+// (minus on x_xl) and U x tx on x_yu (minus on x_yd). Writes each node's terms (k c n per
+// direction, the middle's 2 sum(k c) n, ty x U and U x tx) for SumForces.
+RB_STENCIL_KERNEL void SheetForces::HingeTerms() const {
+  const int begin = begin_, end = end_, w = w_;
+  const int o0 = hinge_offset_[0], o1 = hinge_offset_[1], o2 = hinge_offset_[2],
+            o3 = hinge_offset_[3];
   const double* __restrict xx = x_[0].data();
   const double* __restrict xy = x_[1].data();
   const double* __restrict xz = x_[2].data();
   const double* __restrict eps2 = eps2_.data();
+  const double* __restrict k0 = hinge_k_[0].data();
+  const double* __restrict k1 = hinge_k_[1].data();
+  const double* __restrict k2 = hinge_k_[2].data();
+  const double* __restrict k3 = hinge_k_[3].data();
+  const double* __restrict r0 = hinge_rest_[0].data();
+  const double* __restrict r1 = hinge_rest_[1].data();
+  const double* __restrict r2 = hinge_rest_[2].data();
+  const double* __restrict r3 = hinge_rest_[3].data();
+  double* __restrict c0 = kc_[0].data();
+  double* __restrict c1 = kc_[1].data();
+  double* __restrict c2 = kc_[2].data();
+  double* __restrict c3 = kc_[3].data();
   double* __restrict nx = n_[0].data();
   double* __restrict ny = n_[1].data();
   double* __restrict nz = n_[2].data();
-  double* __restrict bx = b_[0].data();
-  double* __restrict by = b_[1].data();
-  double* __restrict bz = b_[2].data();
+  double* __restrict bs = b_.data();
   double* __restrict gxx = gx_[0].data();
   double* __restrict gxy = gx_[1].data();
   double* __restrict gxz = gx_[2].data();
-  #pragma GCC ivdep
+  double* __restrict gyx = gy_[0].data();
+  double* __restrict gyy = gy_[1].data();
+  double* __restrict gyz = gy_[2].data();
+#pragma GCC ivdep
   for (int p = begin; p < end; ++p) {
     const double tx0 = xx[p + 1] - xx[p - 1], tx1 = xy[p + 1] - xy[p - 1], tx2 = xz[p + 1] - xz[p - 1];
     const double ty0 = xx[p + w] - xx[p - w], ty1 = xy[p + w] - xy[p - w], ty2 = xz[p + w] - xz[p - w];
     const double m0 = tx1 * ty2 - tx2 * ty1, m1 = tx2 * ty0 - tx0 * ty2, m2 = tx0 * ty1 - tx1 * ty0;
     const double len = std::sqrt((m0 * m0 + m1 * m1 + m2 * m2 + eps2[p]) / kFadeFactor);
     const double inv_len = 1.0 / len;
-    nx[p] = m0 * inv_len;
-    ny[p] = m1 * inv_len;
-    nz[p] = m2 * inv_len;
+    const double n0 = m0 * inv_len, n1 = m1 * inv_len, n2 = m2 * inv_len;
+    // kappa = x_a - 2 x_b + x_c of the four directions, its normal part c, and k c.
+    const double xb0 = 2 * xx[p], xb1 = 2 * xy[p], xb2 = 2 * xz[p];
+    const double a00 = xx[p - o0] - xb0 + xx[p + o0], a01 = xy[p - o0] - xb1 + xy[p + o0],
+                 a02 = xz[p - o0] - xb2 + xz[p + o0];
+    const double a10 = xx[p - o1] - xb0 + xx[p + o1], a11 = xy[p - o1] - xb1 + xy[p + o1],
+                 a12 = xz[p - o1] - xb2 + xz[p + o1];
+    const double a20 = xx[p - o2] - xb0 + xx[p + o2], a21 = xy[p - o2] - xb1 + xy[p + o2],
+                 a22 = xz[p - o2] - xb2 + xz[p + o2];
+    const double a30 = xx[p - o3] - xb0 + xx[p + o3], a31 = xy[p - o3] - xb1 + xy[p + o3],
+                 a32 = xz[p - o3] - xb2 + xz[p + o3];
+    const double kc0 = k0[p] * (n0 * a00 + n1 * a01 + n2 * a02 - r0[p]);
+    const double kc1 = k1[p] * (n0 * a10 + n1 * a11 + n2 * a12 - r1[p]);
+    const double kc2 = k2[p] * (n0 * a20 + n1 * a21 + n2 * a22 - r2[p]);
+    const double kc3 = k3[p] * (n0 * a30 + n1 * a31 + n2 * a32 - r3[p]);
+    c0[p] = kc0;
+    c1[p] = kc1;
+    c2[p] = kc2;
+    c3[p] = kc3;
+    nx[p] = n0;
+    ny[p] = n1;
+    nz[p] = n2;
+    bs[p] = 2 * (kc0 + kc1 + kc2 + kc3);
+    const double s0 = kc0 * a00 + kc1 * a10 + kc2 * a20 + kc3 * a30;
+    const double s1 = kc0 * a01 + kc1 * a11 + kc2 * a21 + kc3 * a31;
+    const double s2 = kc0 * a02 + kc1 * a12 + kc2 * a22 + kc3 * a32;
+    const double ns = (n0 * s0 + n1 * s1 + n2 * s2) / kFadeFactor;
+    const double u0 = (s0 - ns * n0) * inv_len, u1 = (s1 - ns * n1) * inv_len,
+                 u2 = (s2 - ns * n2) * inv_len;
+    gxx[p] = ty1 * u2 - ty2 * u1;
+    gxy[p] = ty2 * u0 - ty0 * u2;
+    gxz[p] = ty0 * u1 - ty1 * u0;
+    gyx[p] = u1 * tx2 - u2 * tx1;
+    gyy[p] = u2 * tx0 - u0 * tx2;
+    gyz[p] = u0 * tx1 - u1 * tx0;
   }
-  // kc and k c kappa summed over the four directions, one direction at a time (each loop a
-  // plain stream over the arrays).
-  std::vector<double>& s = t_[0];  // sum of k c
-  std::vector<double>* kk = gy_;   // sum of k c kappa: gy_ is free until the last pass
-  std::fill(s.begin(), s.end(), 0.0);
-  for (int j = 0; j < 3; ++j) std::fill(kk[j].begin(), kk[j].end(), 0.0);
-  for (int d = 0; d < kDirections; ++d) {
-    const int o = hinge_offset_[d];
-    const double* __restrict k = hinge_k_[d].data();
-    const double* __restrict rest = hinge_rest_[d].data();
-    double* __restrict sum = s.data();
-    double* __restrict k0 = kk[0].data();
-    double* __restrict k1 = kk[1].data();
-    double* __restrict k2 = kk[2].data();
-    double* __restrict c0 = kcn_[d][0].data();
-    double* __restrict c1 = kcn_[d][1].data();
-    double* __restrict c2 = kcn_[d][2].data();
-    #pragma GCC ivdep
-    for (int p = begin; p < end; ++p) {
-      const double a0 = xx[p - o] - 2 * xx[p] + xx[p + o];
-      const double a1 = xy[p - o] - 2 * xy[p] + xy[p + o];
-      const double a2 = xz[p - o] - 2 * xz[p] + xz[p + o];
-      const double c = nx[p] * a0 + ny[p] * a1 + nz[p] * a2 - rest[p];
-      const double kc = k[p] * c;
-      sum[p] += kc;
-      k0[p] += kc * a0;
-      k1[p] += kc * a1;
-      k2[p] += kc * a2;
-      c0[p] = kc * nx[p];
-      c1[p] = kc * ny[p];
-      c2[p] = kc * nz[p];
-    }
-  }
-  {
-    const double* __restrict sum = s.data();
-    double* __restrict k0 = kk[0].data();
-    double* __restrict k1 = kk[1].data();
-    double* __restrict k2 = kk[2].data();
-    #pragma GCC ivdep
-    for (int p = begin; p < end; ++p) {
-      const double tx0 = xx[p + 1] - xx[p - 1], tx1 = xy[p + 1] - xy[p - 1], tx2 = xz[p + 1] - xz[p - 1];
-      const double ty0 = xx[p + w] - xx[p - w], ty1 = xy[p + w] - xy[p - w], ty2 = xz[p + w] - xz[p - w];
-      const double m0 = tx1 * ty2 - tx2 * ty1, m1 = tx2 * ty0 - tx0 * ty2, m2 = tx0 * ty1 - tx1 * ty0;
-      const double len = std::sqrt((m0 * m0 + m1 * m1 + m2 * m2 + eps2[p]) / kFadeFactor);
-      const double inv_len = 1.0 / len;
-      bx[p] = 2 * sum[p] * nx[p];
-      by[p] = 2 * sum[p] * ny[p];
-      bz[p] = 2 * sum[p] * nz[p];
-      const double nk = (nx[p] * k0[p] + ny[p] * k1[p] + nz[p] * k2[p]) / kFadeFactor;
-      const double u0 = (k0[p] - nk * nx[p]) * inv_len;
-      const double u1 = (k1[p] - nk * ny[p]) * inv_len;
-      const double u2 = (k2[p] - nk * nz[p]) * inv_len;
-      gxx[p] = ty1 * u2 - ty2 * u1;
-      gxy[p] = ty2 * u0 - ty0 * u2;
-      gxz[p] = ty0 * u1 - ty1 * u0;
-      // gy = u x tx, written over kk (read above for this p only).
-      k0[p] = u1 * tx2 - u2 * tx1;
-      k1[p] = u2 * tx0 - u0 * tx2;
-      k2[p] = u0 * tx1 - u1 * tx0;
-    }
-  }
-  // Sum into the forces, one stencil term at a time.
+}
+
+// Every node's elastic force (ghost rows and columns included, for FoldGhosts), gathered from
+// the terms of the hinges and links around it: one pass per component for the hinges, one per
+// link class. Arrays are zero outside the lattice rows, so the stencils read zeros there.
+RB_STENCIL_KERNEL void SheetForces::SumForces(int links) const {
+  const int begin = begin_ - w_, end = end_ + w_, w = w_;
+  const int o0 = hinge_offset_[0], o1 = hinge_offset_[1], o2 = hinge_offset_[2],
+            o3 = hinge_offset_[3];
+  const double* __restrict c0 = kc_[0].data();
+  const double* __restrict c1 = kc_[1].data();
+  const double* __restrict c2 = kc_[2].data();
+  const double* __restrict c3 = kc_[3].data();
+  const double* __restrict bs = b_.data();
   for (int j = 0; j < 3; ++j) {
     double* __restrict f = f_[j].data();
-    const double* __restrict b = b_[j].data();
-    const double* __restrict gx = gx_[j].data();
-    const double* __restrict gy = gy_[j].data();
-    #pragma GCC ivdep
-    for (int p = begin; p < end; ++p) f[p] += b[p];
-    for (int d = 0; d < kDirections; ++d) {
-      const int o = hinge_offset_[d];
-      const double* __restrict c = kcn_[d][j].data();
-      double* __restrict fa = f_[j].data() - o;
-      #pragma GCC ivdep
-      for (int p = begin; p < end; ++p) fa[p] -= c[p];
-      double* __restrict fc = f_[j].data() + o;
-      #pragma GCC ivdep
-      for (int p = begin; p < end; ++p) fc[p] -= c[p];
+    if (bending_) {
+      const double* __restrict n = n_[j].data();
+      const double* __restrict gx = gx_[j].data();
+      const double* __restrict gy = gy_[j].data();
+#pragma GCC ivdep
+      for (int p = begin; p < end; ++p) {
+        // The middle's 2 sum(k c) n, the ends' -k c n of the hinges centred one offset away,
+        // and the normal's derivative on the tangents' nodes.
+        const double ends = c0[p - o0] * n[p - o0] + c0[p + o0] * n[p + o0] +
+                            c1[p - o1] * n[p - o1] + c1[p + o1] * n[p + o1] +
+                            c2[p - o2] * n[p - o2] + c2[p + o2] * n[p + o2] +
+                            c3[p - o3] * n[p - o3] + c3[p + o3] * n[p + o3];
+        f[p] = bs[p] * n[p] - ends + (gx[p + 1] - gx[p - 1]) + (gy[p + w] - gy[p - w]);
+      }
+    } else {
+      std::fill(f + begin, f + end, 0.0);
     }
-    double* __restrict fr = f_[j].data() + 1;
-    #pragma GCC ivdep
-    for (int p = begin; p < end; ++p) fr[p] -= gx[p];
-    double* __restrict fl = f_[j].data() - 1;
-    #pragma GCC ivdep
-    for (int p = begin; p < end; ++p) fl[p] += gx[p];
-    double* __restrict fu = f_[j].data() + w;
-    #pragma GCC ivdep
-    for (int p = begin; p < end; ++p) fu[p] -= gy[p];
-    double* __restrict fd = f_[j].data() - w;
-    #pragma GCC ivdep
-    for (int p = begin; p < end; ++p) fd[p] += gy[p];
+    for (int c = 0; c < links; ++c) {
+      const int off = links_[c].offset;
+      const double* __restrict t = t_[c][j].data();
+#pragma GCC ivdep
+      for (int p = begin; p < end; ++p) f[p] += t[p] - t[p - off];
+    }
   }
 }
 
@@ -414,9 +418,10 @@ double SheetForces::Contact(int node, const Eigen::Vector3d& x, const Eigen::Vec
 
 void SheetForces::AddForces(const double* q, const double* u, double* out) const {
   Gather(q, u);
-  for (int j = 0; j < 3; ++j) std::fill(f_[j].begin(), f_[j].end(), 0.0);
-  if (bending_) AddBending();
-  for (const LinkClass& l : links_) AddSprings(l);
+  if (bending_) HingeTerms();
+  const int links = int(links_.size());
+  for (int c = 0; c < links; ++c) LinkForces(links_[c], t_[c].data());
+  SumForces(links);
   FoldGhosts(f_);
   for (size_t i = 0; i < index_.size(); ++i) {
     if (driven_[i]) continue;

@@ -14,6 +14,7 @@
 // difference there is MakeBendingHinges' clamped one, and the force it receives is added back to
 // that node. Each force is summed in a fixed order, so results are bit-identical run to run.
 #include <Eigen/Core>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -65,8 +66,9 @@ class SheetForces {
     std::vector<double> rest, half_rest, yield_rest, k, c;  // per padded index of a
   };
   void Gather(const double* q, const double* u) const;
-  void AddSprings(const LinkClass& l) const;
-  void AddBending() const;
+  void LinkForces(const LinkClass& l, std::vector<double>* t) const;
+  void HingeTerms() const;
+  void SumForces(int links) const;
   void FoldGhosts(std::vector<double>* f) const;
   double Contact(int node, const Eigen::Vector3d& x, const Eigen::Vector3d& v,
                  Eigen::Vector3d* f) const;
@@ -96,10 +98,10 @@ class SheetForces {
   // Scratch on the padded grid, reused across calls (no allocation per evaluation): positions,
   // velocities, forces and the bending terms. Single-threaded use only.
   mutable std::vector<double> x_[3], v_[3], f_[3];
-  mutable std::vector<double> t_[3];                      // per-link force of one class
-  mutable std::vector<double> n_[3], b_[3], gx_[3], gy_[3];
-  mutable std::vector<double> kcn_[kDirections][3];
-  mutable double bending_energy_ = 0;
+  mutable std::vector<std::array<std::vector<double>, 3>> t_;  // per link class: t (x_b - x_a)
+  mutable std::vector<double> n_[3], gx_[3], gy_[3];            // per hinge middle node
+  mutable std::vector<double> kc_[kDirections];                 // k c per direction
+  mutable std::vector<double> b_;                               // 2 sum(k c)
 };
 
 }  // namespace rb
