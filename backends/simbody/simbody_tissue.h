@@ -2,9 +2,9 @@
 // The Simbody backend: the shared FlapLattice as point masses, one MobilizedBody::Translation per
 // free node directly on Ground (Simbody's fast lone-particle path), the attachment-edge nodes as
 // Ground stations, and every spring, damper, gravity and the kidney/tumour penalty contact in one
-// Force::Custom (reference/physics.md §2: 2x faster than one force element per spring). The rest
+// Simbody ForceSubsystem (the forces themselves in sheet_forces.h). The rest
 // shape comes from LocalEnergyMinimizer followed by a short dynamic check. Grasped nodes are
-// driven kinematically: the custom force leaves them out and each environment step sets their
+// driven kinematically: the force subsystem leaves them out and each environment step sets their
 // velocity so that they travel in a straight line to tip + offset (docs/backends.md).
 #include <memory>
 
