@@ -26,7 +26,7 @@ constexpr double kFadeFactor = 1.25;  // 1 + fade^2
 // it (4 doubles per instruction instead of SSE2's 2). Both clones compute the same bits: the
 // loops are element-wise IEEE operations (add, multiply, divide, sqrt, min, max, select), with
 // no reduction the compiler could reorder and no contraction into FMA (-ffp-contract=off).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(RB_NO_TARGET_CLONES)
 #define RB_STENCIL_KERNEL __attribute__((target_clones("avx2", "default")))
 #else
 #define RB_STENCIL_KERNEL
