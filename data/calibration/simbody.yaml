@@ -1,11 +1,11 @@
 # Parameters of the simbody tissue backend (see docs/backends.md).
 backend: simbody
-provenance: "retractbench calibrate --backend simbody --measurements data/phantom/phantom-v1.csv (hold 60 steps, occlusion 6.0 mm): marker RMSE 4.91 -> 1.67 mm, 81 grid + 42 compass simulations, 4 LM iterations"
+provenance: "retractbench calibrate --backend simbody --measurements data/phantom/phantom-v1.csv (hold 60 steps, occlusion 6.0 mm): marker RMSE 4.91 -> 1.67 mm, 81 grid + 57 compass simulations, 0 LM iterations"
 parameters:
-  stretch_stiffness: 46.82684274    # N/m, [1, 5000], calibrated: spring constant of an interior structural link (membrane stiffness ~ E*t); border links get half
-  shear_stiffness: 14.19148311    # N/m, [0, 5000], calibrated: spring constant of the diagonal links
+  stretch_stiffness: 52.5    # N/m, [1, 5000], calibrated: spring constant of an interior structural link (membrane stiffness ~ E*t); border links get half
+  shear_stiffness: 13.49434472    # N/m, [0, 5000], calibrated: spring constant of the diagonal links
   bend_stiffness: 0    # N/m, [0, 1000]: spring constant of the two-hop bending links (chord-length links: cloth-like, off by default; plate_bending replaces them); border links get half
-  plate_bending: 5.189342125e-05    # N*m, [0, 0.01], calibrated: flexural rigidity D of the plate-bending hinges (sheet_elasticity.h)
+  plate_bending: 5e-05    # N*m, [0, 0.01], calibrated: flexural rigidity D of the plate-bending hinges (sheet_elasticity.h)
   link_damping: 0.001    # N*s/m, [0, 0.05]: damper along structural and shear links, on their relative speed
   mass_damping: 5    # 1/s, [0, 100]: damping force per node = -mass_damping * mass * velocity (air/viscous drag)
   contact_stiffness: 60    # N/m, [1, 10000]: penalty stiffness against kidney and tumour of a node with a full cell of area (border nodes get their area's share)
