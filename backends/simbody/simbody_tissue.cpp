@@ -361,7 +361,9 @@ class SimbodyTissue final : public TissueBackend {
   // explode. Gershgorin overestimates omega^2 here. Measured on the default flap (60 N/m) with
   // the conformance suite: substeps of 0.50 ms were stable, 0.52 ms (8 per 1/240 s) gained
   // energy at rest and blew up after a hard drag. The check scales the bound by 0.85, which puts
-  // its limit (0.47 ms) 10% below the measured one.
+  // its limit (0.47 ms) 10% below the measured one. Re-measured on the calibrated set
+  // (2026-12-16, check switched off): 8 substeps fail the conformance suite's drag and release,
+  // so the check is not what keeps the count at 9 (docs/PERFORMANCE.md).
   void CheckStability() const {
     if (integrator_ == 3) return;  // error-controlled: picks its own step
     const double w2 = sheet_.MaxOmegaSquaredBound();
