@@ -9,6 +9,7 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "retractbench/common/atomic_file.h"
@@ -36,6 +37,19 @@ std::string UtcNow() {
 bool ParseLock(const std::string& text, long* pid, std::string* host, std::string* start) {
   std::istringstream in(text);
   return static_cast<bool>(in >> *pid >> *host >> *start) && *pid > 0;
+}
+
+// Whether process `pid` of this host still runs. A killed process stays a zombie until its parent
+// (after a SIGKILL of a whole run, often init) reaps it, and kill(pid, 0) succeeds on a zombie:
+// read its state from /proc so that a killed run's lock counts as stale at once.
+bool ProcessRuns(long pid) {
+  if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno != EPERM) return false;
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+  const size_t paren = text.rfind(')');
+  if (paren == std::string::npos || paren + 2 >= text.size()) return true;  // no /proc: trust kill()
+  const char state = text[paren + 2];
+  return state != 'Z' && state != 'X';
 }
 
 }  // namespace
@@ -73,7 +87,7 @@ DirLock::DirLock(const std::filesystem::path& dir) : file_(dir / ".lock") {
       throw Error(dir.string() + ": locked by " + file_.string() +
                   ", which is not in the form 'pid host start'; remove it if no run uses the folder");
     }
-    const bool alive = holder_host != host || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
+    const bool alive = holder_host != host || ProcessRuns(pid);
     if (alive) {
       throw Error(dir.string() + ": in use by process " + std::to_string(pid) + " on host " + holder_host +
                   " since " + start + " (" + file_.string() + "); wait for it, or remove the lock file if "
