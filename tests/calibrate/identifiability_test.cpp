@@ -37,8 +37,10 @@ void FitsBack(const Case& c) {
   // Long enough for the flap to come to rest at each displacement, as the quasi-static FEM's
   // markers are: Bullet's position-based sheet is fitted back with 40 steps; Simbody's (mass damping
   // 5/s, a 0.2 s time constant) did not, and a fit of its still-moving flap stopped on a valley
-  // where membrane stiffness and bending trade off (54 N/m, 4.2e-5 N m for 80, 5e-5).
-  options.replay.hold_steps = c.backend == "simbody" ? 160 : 40;
+  // where membrane stiffness and bending trade off (54 N/m, 4.2e-5 N m for 80, 5e-5). With the
+  // vectorised forces and the corrected kidney contact gradient, 160 steps stopped on such a valley
+  // again (D 5.35e-5 for 5e-5, RMSE 0.14 mm); 320 steps fit both back.
+  options.replay.hold_steps = c.backend == "simbody" ? 320 : 40;
   options.relative_step = 5e-2;
   options.search_min_step = 1.01;
   const MarkerPositions x = SimulateProtocol(c.backend, scene, truth, m, options.replay);
