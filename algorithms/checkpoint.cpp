@@ -104,6 +104,7 @@ void CheckpointReader::Fail(const std::string& message) const {
 
 void CheckpointReader::Read(void* out, std::size_t n) {
   if (pos_ + n > payload_.size()) Fail("ends early (inconsistent content)");
+  if (n == 0) return;  // an empty vector's data() may be null, and memcpy must not see it
   std::memcpy(out, payload_.data() + pos_, n);
   pos_ += n;
 }
