@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "retractbench/common/atomic_file.h"
+#include "retractbench/common/cpu_time.h"
 #include "retractbench/common/error.h"
 
 namespace rb {
@@ -22,15 +23,6 @@ std::string HostName() {
   std::array<char, 256> host{};
   if (::gethostname(host.data(), host.size() - 1) != 0) return "unknown";
   return host.data();
-}
-
-std::string UtcNow() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
 }
 
 // Reads "pid host start" from a lock file; false if it is not in that form.

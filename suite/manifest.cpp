@@ -68,15 +68,6 @@ nlohmann::json MachineDescription() {
   return j;
 }
 
-std::string UtcNow() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 nlohmann::json MakeManifest(const ManifestInputs& in) {
   return {{"command", in.command},
           {"task", in.task},

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "retractbench/backends/scene.h"
+#include "retractbench/common/cpu_time.h"  // UtcNow
 
 namespace rb {
 
@@ -26,8 +27,6 @@ nlohmann::json LibraryVersions();
 nlohmann::json MachineDescription();
 // All of the above plus the inputs and an ISO-8601 UTC start time.
 nlohmann::json MakeManifest(const ManifestInputs& inputs);
-// Now, as "2026-12-13T10:42:36Z".
-std::string UtcNow();
 
 // The task options a suite variant may change, as its manifest's "task_options" records them:
 // {"observation_scale": state units per metre, "step_mm": ..., "slip_strain": ...}.
