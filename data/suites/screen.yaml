@@ -1,5 +1,5 @@
 # The screening preset (docs/experiments.md): the baselines and one variant per hypothesis of
-# docs/RESULTS.md section 7, on one backend, 3 seeds, 2M steps, the paper's 2500-step episodes.
+# docs/RESULTS.md section 7, on one backend, 3 seeds, 1.5M steps, the paper's 2500-step episodes.
 # Variants are chosen on the validation grid and training numbers only, by the rule written in
 # docs/experiments.md; the chosen ones then get the paper's full protocol. Relative paths are
 # under data/.
@@ -8,7 +8,7 @@ scene: scenes/phantom-v1.yaml
 demos: demos/expert-35.csv
 backends: [bullet]
 seeds: [0, 1, 2]
-steps: 2000000
+steps: 1500000
 algorithms:
   ppo:
     hyperparameters: hyperparameters/retraction-ppo.yaml
