@@ -34,6 +34,10 @@ variants:
   # 5. The task's tip speed: 1 mm per step (0.24 m/s) instead of 0.5 (PPO: the demonstrations
   #    were recorded at 0.5 mm per step, which a GAIL variant would refuse).
   ppo-step-1mm: {algorithm: ppo, task: {step_mm: 1.0}}
+  # 3. Demonstrations again: the 35 recorded from starts over the tumour inside the expert's hover
+  #    band (scenes/phantom-v1-near-starts.yaml): approach states 41% of the rows instead of 53%.
+  #    Listed last so that a screen started before it was added resumes unchanged.
+  gail-demos-near: {algorithm: gail, demos: demos/expert-35-near.csv}
 evaluation:
   grid: [7, 7]
   backends: training
