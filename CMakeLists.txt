@@ -27,8 +27,8 @@ find_package(Threads REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 
 # One library per top-level folder; dependencies point one way (docs/ARCHITECTURE.md):
-# suite -> {algorithms, backends, calibrate, reports}; calibrate -> backends; all -> common.
-foreach(dir common backends render algorithms calibrate reports suite demos python)
+# suite -> demos -> task -> {algorithms, backends, render}; calibrate -> backends; all -> common.
+foreach(dir common backends render algorithms calibrate reports task demos suite python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -21,5 +21,5 @@ add_library(rb_demos
 target_include_directories(rb_demos PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # SYSTEM: OpenCV 4.6's headers trip C++20's -Wdeprecated-enum-enum-conversion; not our warnings.
 target_include_directories(rb_demos SYSTEM PRIVATE ${RB_DEMOS_OPENCV_INCLUDE_DIR})
-target_link_libraries(rb_demos PUBLIC rb_suite rb_common nlohmann_json::nlohmann_json
+target_link_libraries(rb_demos PUBLIC rb_task rb_common nlohmann_json::nlohmann_json
                                PRIVATE ${RB_DEMOS_OPENCV_LIBRARIES})

@@ -9,7 +9,7 @@
 
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
-#include "retractbench/suite/retraction_environment.h"
+#include "retractbench/task/retraction_environment.h"
 
 namespace rb {
 namespace {

@@ -1,6 +1,6 @@
 #include "retractbench/demos/mlagents_import.h"
 
-#include "retractbench/suite/retraction_environment.h"
+#include "retractbench/task/retraction_environment.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-# The Python module `retractbench` (docs/python.md): a pybind11 extension `_core` over rb_suite
+# The Python module `retractbench` (docs/python.md): a pybind11 extension `_core` over rb_task and rb_suite
 # plus the pure-Python package beside it (spaces, the gymnasium-style Env, evaluate), assembled in
 # ${CMAKE_CURRENT_BINARY_DIR} so `PYTHONPATH=build/python python3 -c "import retractbench"` works
 # from the build tree without installation.
@@ -12,7 +12,7 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.10 CONFIG REQUIRED)
 
 # The extension is a shared object: the static libraries it links must be position independent.
-set_property(TARGET rb_common rb_backends rb_render rb_algorithms rb_suite
+set_property(TARGET rb_common rb_backends rb_render rb_algorithms rb_task rb_suite
              PROPERTY POSITION_INDEPENDENT_CODE ON)
 
 set(RB_PY_PACKAGE ${CMAKE_CURRENT_BINARY_DIR}/retractbench)
@@ -23,7 +23,7 @@ pybind11_add_module(rb_python_core MODULE NO_EXTRAS  # no LTO: a link of minutes
 )
 set_target_properties(rb_python_core PROPERTIES OUTPUT_NAME _core
                                                 LIBRARY_OUTPUT_DIRECTORY ${RB_PY_PACKAGE})
-target_link_libraries(rb_python_core PRIVATE rb_suite Threads::Threads)
+target_link_libraries(rb_python_core PRIVATE rb_task rb_suite Threads::Threads)
 
 # The package's Python files, copied beside the extension at every build.
 file(GLOB RB_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/retractbench/*.py)

@@ -1,24 +1,16 @@
-# rb_suite: the retraction task (the paper's MDP), scripted policies, episodes and benchmarks;
-# the `retractbench` executable is a thin CLI over it.
+# rb_suite: what the suite and the CLI add on the task (rb_task): run manifests, suite files,
+# external run folders, benchmarks and compare-backends; the `retractbench` executable is a thin
+# CLI over it and the runner.
 add_library(rb_suite
-  retraction_task.cpp
-  policies.cpp
-  episode.cpp
   benchmark.cpp
   train_benchmark.cpp
-  retraction_environment.cpp
   manifest.cpp
-  evaluation.cpp
   suite_config.cpp
   compare_backends.cpp
-  frames.cpp
-  policy_field.cpp
-  external_policy.cpp
   external_run.cpp
 )
 target_include_directories(rb_suite PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# Never link OpenGL::GL here: GL calls would go to GLVND and draw nothing (docs/exposure.md).
-target_link_libraries(rb_suite PUBLIC rb_backends rb_render rb_algorithms rb_common
+target_link_libraries(rb_suite PUBLIC rb_task rb_backends rb_render rb_algorithms rb_common
                                nlohmann_json::nlohmann_json)
 
 add_executable(retractbench

@@ -4,8 +4,8 @@
 
 #include "retractbench/common/cpu_time.h"
 #include "retractbench/common/error.h"
-#include "retractbench/suite/policies.h"
-#include "retractbench/suite/retraction_task.h"
+#include "retractbench/task/policies.h"
+#include "retractbench/task/retraction_task.h"
 
 namespace rb {
 namespace {

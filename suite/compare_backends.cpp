@@ -6,7 +6,7 @@
 
 #include "retractbench/common/error.h"
 #include "retractbench/suite/benchmark.h"
-#include "retractbench/suite/exposure.h"
+#include "retractbench/task/exposure.h"
 
 namespace rb {
 namespace {

@@ -5,8 +5,8 @@
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
 #include "retractbench/common/names.h"
-#include "retractbench/suite/exposure.h"
 #include "retractbench/suite/manifest.h"
+#include "retractbench/task/exposure.h"
 
 namespace rb {
 namespace fs = std::filesystem;

@@ -13,8 +13,8 @@
 
 #include "retractbench/algorithms/rng.h"
 #include "retractbench/render/renderer.h"
-#include "retractbench/suite/policies.h"
-#include "retractbench/suite/retraction_environment.h"
+#include "retractbench/task/policies.h"
+#include "retractbench/task/retraction_environment.h"
 
 namespace rb::py {
 

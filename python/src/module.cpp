@@ -11,8 +11,8 @@
 
 #include "env_core.h"
 #include "retractbench/common/error.h"
-#include "retractbench/suite/external_policy.h"
 #include "retractbench/suite/external_run.h"
+#include "retractbench/task/external_policy.h"
 #include "vec_core.h"
 
 namespace py = pybind11;

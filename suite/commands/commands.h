@@ -7,7 +7,7 @@
 
 #include "retractbench/backends/scene.h"
 #include "retractbench/backends/tissue.h"
-#include "retractbench/suite/policies.h"
+#include "retractbench/task/policies.h"
 
 namespace rb {
 

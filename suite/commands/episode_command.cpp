@@ -6,10 +6,10 @@
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
 #include "retractbench/render/images.h"
-#include "retractbench/suite/episode.h"
-#include "retractbench/suite/exposure.h"
 #include "retractbench/suite/manifest.h"
-#include "retractbench/suite/retraction_environment.h"
+#include "retractbench/task/episode.h"
+#include "retractbench/task/exposure.h"
+#include "retractbench/task/retraction_environment.h"
 
 namespace rb {
 

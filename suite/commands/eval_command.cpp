@@ -6,11 +6,11 @@
 #include "retractbench/common/error.h"
 #include "retractbench/common/json_file.h"
 #include "retractbench/common/names.h"
-#include "retractbench/suite/evaluation.h"
-#include "retractbench/suite/exposure.h"
-#include "retractbench/suite/external_policy.h"
 #include "retractbench/suite/external_run.h"
 #include "retractbench/suite/manifest.h"
+#include "retractbench/task/evaluation.h"
+#include "retractbench/task/exposure.h"
+#include "retractbench/task/external_policy.h"
 
 namespace rb {
 

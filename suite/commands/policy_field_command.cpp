@@ -8,7 +8,7 @@
 #include "retractbench/reports/csv.h"
 #include "retractbench/reports/figures.h"
 #include "retractbench/reports/runs.h"
-#include "retractbench/suite/policy_field.h"
+#include "retractbench/task/policy_field.h"
 
 namespace rb {
 

@@ -2,9 +2,9 @@
 #include <iostream>
 
 #include "commands/commands.h"
-#include "retractbench/suite/episode.h"
-#include "retractbench/suite/exposure.h"
-#include "retractbench/suite/frames.h"
+#include "retractbench/task/episode.h"
+#include "retractbench/task/exposure.h"
+#include "retractbench/task/frames.h"
 
 namespace rb {
 

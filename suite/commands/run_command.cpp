@@ -13,7 +13,7 @@
 #include "retractbench/reports/report.h"
 #include "retractbench/runner/executor.h"
 #include "retractbench/runner/job.h"
-#include "retractbench/suite/retraction_environment.h"
+#include "retractbench/task/retraction_environment.h"
 
 namespace rb {
 namespace {

@@ -10,7 +10,7 @@
 #include "retractbench/common/error.h"
 #include "retractbench/demos/demo_file.h"
 #include "retractbench/suite/manifest.h"
-#include "retractbench/suite/retraction_environment.h"
+#include "retractbench/task/retraction_environment.h"
 
 namespace rb {
 namespace {

@@ -1,5 +1,5 @@
 # rb_runner: suite jobs and their executors (local process pool, Slurm). A layer above rb_suite
-# because a job needs the demonstration reader (rb_demos), which itself builds on rb_suite.
+# and rb_demos: a job needs the suite file and the demonstration reader.
 add_library(rb_runner
   job.cpp
   progress.cpp

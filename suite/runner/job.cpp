@@ -7,12 +7,12 @@
 #include "retractbench/common/error.h"
 #include "retractbench/common/json_file.h"
 #include "retractbench/demos/demo_file.h"
-#include "retractbench/suite/evaluation.h"
-#include "retractbench/suite/exposure.h"
-#include "retractbench/suite/frames.h"
 #include "retractbench/suite/manifest.h"
-#include "retractbench/suite/policy_field.h"
-#include "retractbench/suite/retraction_environment.h"
+#include "retractbench/task/evaluation.h"
+#include "retractbench/task/exposure.h"
+#include "retractbench/task/frames.h"
+#include "retractbench/task/policy_field.h"
+#include "retractbench/task/retraction_environment.h"
 
 namespace rb {
 

@@ -1,5 +1,5 @@
 #include "retractbench/demos/demo_file.h"
-#include "retractbench/suite/retraction_environment.h"
+#include "retractbench/task/retraction_environment.h"
 
 #include <gtest/gtest.h>
 

@@ -5,7 +5,7 @@
 
 #include "retractbench/backends/scene.h"
 #include "retractbench/backends/tissue.h"
-#include "retractbench/suite/retraction_task.h"
+#include "retractbench/task/retraction_task.h"
 
 namespace rb::testing_support {
 

@@ -12,7 +12,7 @@
 
 #include "retractbench/algorithms/demonstrations.h"
 #include "retractbench/backends/scene.h"
-#include "retractbench/suite/retraction_task.h"
+#include "retractbench/task/retraction_task.h"
 
 namespace rb {
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "retractbench/demos/portable_random.h"
-#include "retractbench/suite/policies.h"
+#include "retractbench/task/policies.h"
 
 namespace rb {
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "retractbench/backends/scene.h"
-#include "retractbench/suite/episode.h"
+#include "retractbench/task/episode.h"
 
 namespace rb {
 

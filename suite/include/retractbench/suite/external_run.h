@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <string>
 
-#include "retractbench/suite/evaluation.h"
+#include "retractbench/task/evaluation.h"
 
 namespace rb {
 

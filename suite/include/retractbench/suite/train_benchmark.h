@@ -21,8 +21,8 @@
 #include "retractbench/algorithms/demonstrations.h"
 #include "retractbench/algorithms/train.h"
 #include "retractbench/backends/scene.h"
-#include "retractbench/suite/policies.h"
-#include "retractbench/suite/retraction_environment.h"
+#include "retractbench/task/policies.h"
+#include "retractbench/task/retraction_environment.h"
 
 namespace rb {
 

@@ -5,8 +5,8 @@
 #include <optional>
 #include <string>
 
-#include "retractbench/suite/policies.h"
-#include "retractbench/suite/retraction_task.h"
+#include "retractbench/task/policies.h"
+#include "retractbench/task/retraction_task.h"
 
 namespace rb {
 

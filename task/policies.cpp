@@ -1,4 +1,4 @@
-#include "retractbench/suite/policies.h"
+#include "retractbench/task/policies.h"
 
 #include "retractbench/common/error.h"
 

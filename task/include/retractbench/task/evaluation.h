@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "retractbench/suite/episode.h"
+#include "retractbench/task/episode.h"
 
 namespace rb {
 

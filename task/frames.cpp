@@ -1,4 +1,4 @@
-#include "retractbench/suite/frames.h"
+#include "retractbench/task/frames.h"
 
 #include "retractbench/render/exposure.h"
 #include "retractbench/render/images.h"

@@ -1,4 +1,4 @@
-#include "retractbench/suite/evaluation.h"
+#include "retractbench/task/evaluation.h"
 
 #include <cmath>
 #include <sstream>

@@ -8,8 +8,8 @@
 #include "retractbench/algorithms/demonstrations.h"
 #include "retractbench/algorithms/environment.h"
 #include "retractbench/algorithms/policy.h"
-#include "retractbench/suite/policies.h"
-#include "retractbench/suite/retraction_task.h"
+#include "retractbench/task/policies.h"
+#include "retractbench/task/retraction_task.h"
 
 namespace rb {
 

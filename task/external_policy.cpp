@@ -1,4 +1,4 @@
-#include "retractbench/suite/external_policy.h"
+#include "retractbench/task/external_policy.h"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -14,7 +14,7 @@
 #include <thread>
 
 #include "retractbench/common/error.h"
-#include "retractbench/suite/retraction_environment.h"
+#include "retractbench/task/retraction_environment.h"
 
 extern char** environ;
 

@@ -2,7 +2,7 @@
 // Tumour exposure for the task: the raster metric of render/ on the backend's current fat.
 #include "retractbench/render/exposure.h"
 #include "retractbench/render/renderer.h"
-#include "retractbench/suite/retraction_task.h"
+#include "retractbench/task/retraction_task.h"
 
 namespace rb {
 

@@ -1,5 +1,5 @@
-#include "retractbench/suite/episode.h"
-#include "retractbench/suite/exposure.h"
+#include "retractbench/task/episode.h"
+#include "retractbench/task/exposure.h"
 
 #include <gtest/gtest.h>
 

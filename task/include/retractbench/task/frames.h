@@ -4,7 +4,7 @@
 #include <filesystem>
 
 #include "retractbench/render/renderer.h"
-#include "retractbench/suite/episode.h"
+#include "retractbench/task/episode.h"
 
 namespace rb {
 

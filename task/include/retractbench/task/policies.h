@@ -7,7 +7,7 @@
 #include <random>
 #include <string>
 
-#include "retractbench/suite/retraction_task.h"
+#include "retractbench/task/retraction_task.h"
 
 namespace rb {
 

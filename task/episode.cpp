@@ -1,4 +1,4 @@
-#include "retractbench/suite/episode.h"
+#include "retractbench/task/episode.h"
 
 #include <cmath>
 #include <cstdio>

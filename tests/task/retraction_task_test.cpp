@@ -1,4 +1,4 @@
-#include "retractbench/suite/retraction_task.h"
+#include "retractbench/task/retraction_task.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "retractbench/common/error.h"
-#include "retractbench/suite/policies.h"
+#include "retractbench/task/policies.h"
 
 namespace rb {
 namespace {

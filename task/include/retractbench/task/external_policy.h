@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "retractbench/suite/policies.h"
+#include "retractbench/task/policies.h"
 
 namespace rb {
 

@@ -1,4 +1,4 @@
-#include "retractbench/suite/retraction_environment.h"
+#include "retractbench/task/retraction_environment.h"
 
 #include "retractbench/common/error.h"
 

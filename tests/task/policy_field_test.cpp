@@ -1,4 +1,4 @@
-#include "retractbench/suite/policy_field.h"
+#include "retractbench/task/policy_field.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "retractbench/common/error.h"
-#include "retractbench/suite/retraction_task.h"
+#include "retractbench/task/retraction_task.h"
 
 namespace rb {
 namespace {

@@ -1,12 +1,12 @@
-#include "retractbench/suite/policy_field.h"
+#include "retractbench/task/policy_field.h"
 
 #include <cmath>
 #include <limits>
 #include <sstream>
 
 #include "retractbench/common/error.h"
-#include "retractbench/suite/retraction_environment.h"
-#include "retractbench/suite/retraction_task.h"
+#include "retractbench/task/retraction_environment.h"
+#include "retractbench/task/retraction_task.h"
 
 namespace rb {
 

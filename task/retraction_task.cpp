@@ -1,4 +1,4 @@
-#include "retractbench/suite/retraction_task.h"
+#include "retractbench/task/retraction_task.h"
 
 #include <cmath>
 #include <limits>

@@ -1,0 +1,3 @@
+rb_add_test(task_tests
+  SOURCES retraction_task_test.cpp episode_test.cpp policy_field_test.cpp
+  LIBS rb_task)
