@@ -12,6 +12,7 @@ add_library(rb_algorithms
   options.cpp
   demonstrations.cpp
   train.cpp
+  algorithm_names.cpp
   bench.cpp
   cartpole.cpp
   acrobot.cpp

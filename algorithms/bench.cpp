@@ -3,6 +3,7 @@
 #include <chrono>
 #include <random>
 
+#include "retractbench/algorithms/algorithm_names.h"
 #include "retractbench/algorithms/classic_control.h"
 #include "retractbench/algorithms/train.h"
 #include "retractbench/common/error.h"
@@ -34,7 +35,7 @@ Demonstrations ScriptedCartPoleDemos(int episodes, Rng& rng) {
 BenchTrainResult BenchTrain(const std::string& task, const std::string& algo,
                             TrainOptions options, std::int64_t steps,
                             const Demonstrations* demos) {
-  if (algo != "ppo" && algo != "gail") throw Error("unknown algorithm '" + algo + "'");
+  if (!IsAlgorithmName(algo)) throw Error("unknown algorithm '" + algo + "'");
   auto env = MakeValidationEnvironment(task);
   Demonstrations scripted;
   if (algo == "gail" && demos == nullptr) {

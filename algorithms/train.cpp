@@ -11,6 +11,7 @@
 #include <fstream>
 #include <numeric>
 
+#include "retractbench/algorithms/algorithm_names.h"
 #include "retractbench/algorithms/checkpoint.h"
 #include "retractbench/algorithms/ppo.h"
 #include "retractbench/common/atomic_file.h"
@@ -149,8 +150,8 @@ void TuneMallocForTraining() {
 }
 
 fs::path PresetPath(const fs::path& data_dir, const std::string& task, const std::string& algo) {
-  if (algo != "ppo" && algo != "gail")
-    throw Error("unknown algorithm '" + algo + "' (expected ppo or gail)");
+  if (!IsAlgorithmName(algo))
+    throw Error("unknown algorithm '" + algo + "' (expected " + AlgorithmNamesText() + ")");
   return data_dir / "hyperparameters" / (task + "-" + algo + ".yaml");
 }
 

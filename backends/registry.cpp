@@ -2,6 +2,7 @@
 
 #include "bullet/bullet_tissue.h"
 #include "simbody/simbody_tissue.h"
+#include "retractbench/backends/backend_names.h"
 #include "retractbench/backends/tissue.h"
 #include "retractbench/common/error.h"
 
@@ -24,9 +25,7 @@ const BackendEntry& Find(const std::string& name) {
   for (const BackendEntry& e : kBackends) {
     if (name == e.name) return e;
   }
-  std::string known;
-  for (const BackendEntry& e : kBackends) known += (known.empty() ? "" : ", ") + std::string(e.name);
-  throw Error("unknown backend '" + name + "' (expected one of: " + known + ")");
+  throw Error("unknown backend '" + name + "' (expected one of: " + BackendNamesText() + ")");
 }
 
 }  // namespace
@@ -35,6 +34,19 @@ std::vector<std::string> BackendNames() {
   std::vector<std::string> names;
   for (const BackendEntry& e : kBackends) names.emplace_back(e.name);
   return names;
+}
+
+bool IsBackendName(const std::string& name) {
+  for (const BackendEntry& e : kBackends) {
+    if (name == e.name) return true;
+  }
+  return false;
+}
+
+std::string BackendNamesText() {
+  std::string text;
+  for (const BackendEntry& e : kBackends) text += (text.empty() ? "" : ", ") + std::string(e.name);
+  return text;
 }
 
 std::vector<ParameterSpec> BackendParameterSpecs(const std::string& name) {

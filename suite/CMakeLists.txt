@@ -5,6 +5,7 @@ add_library(rb_suite
   benchmark.cpp
   train_benchmark.cpp
   manifest.cpp
+  train_run.cpp
   suite_config.cpp
   compare_backends.cpp
   external_run.cpp

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include "retractbench/algorithms/algorithm_names.h"
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
 #include "retractbench/common/names.h"
@@ -20,7 +21,7 @@ bool ExternalRunOptions::IsValid(std::string* why) const {
     *why = "name: expected 1.." + std::to_string(kMaxNameLength) +
            " characters of [a-z0-9_-], starting with a letter or digit (it names report files), got \"" +
            ShownText(name) + "\"";
-  } else if (name == "ppo" || name == "gail") {
+  } else if (IsAlgorithmName(name)) {
     *why = "name: \"" + name + "\" is the suite's own algorithm; an external policy needs another name";
   } else if (episode_steps < 0 || episode_steps > 1000000) {
     *why = "episode_steps: expected 0 (the scene's) or 1..1000000, got " + std::to_string(episode_steps);

@@ -6,6 +6,8 @@
 #include <regex>
 #include <set>
 
+#include "retractbench/algorithms/algorithm_names.h"
+#include "retractbench/backends/backend_names.h"
 #include "retractbench/backends/tissue.h"
 #include "retractbench/common/error.h"
 #include "retractbench/common/names.h"
@@ -53,7 +55,7 @@ void ParseVariants(const YamlMap& vars, SuiteConfig* s) {
       throw Error(vars.Where(name) + ": expected a variant name of lower-case letters, digits, '_' "
                   "and '-', starting with a letter or digit, at most 40 characters");
     }
-    if (name == "ppo" || name == "gail") {
+    if (IsAlgorithmName(name)) {
       throw Error(vars.Where(name) + ": '" + name + "' is an algorithm's name; name the variant by its change, e.g. " +
                   name + "-normalize");
     }
@@ -132,13 +134,11 @@ SuiteConfig LoadSuite(const std::filesystem::path& path) {
   s.episode_steps = root.Integer("episode_steps", 0, 1'000'000, 0);
 
   s.backends = root.Strings("backends");
-  const std::vector<std::string> known = BackendNames();
   std::set<std::string> seen;
   for (const std::string& b : s.backends) {
-    if (std::find(known.begin(), known.end(), b) == known.end()) {
-      std::string list;
-      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      throw Error(root.Where("backends") + ": unknown backend '" + b + "' (expected " + list + ")");
+    if (!IsBackendName(b)) {
+      throw Error(root.Where("backends") + ": unknown backend '" + b + "' (expected " +
+                  BackendNamesText() + ")");
     }
     if (!seen.insert(b).second) throw Error(root.Where("backends") + ": '" + b + "' listed twice");
   }
@@ -160,8 +160,8 @@ SuiteConfig LoadSuite(const std::filesystem::path& path) {
 
   const YamlMap algos = root.Map("algorithms");
   for (const std::string& name : algos.Keys()) {
-    if (name != "ppo" && name != "gail") {
-      throw Error(algos.Where(name) + ": expected an algorithm named ppo or gail");
+    if (!IsAlgorithmName(name)) {
+      throw Error(algos.Where(name) + ": expected an algorithm named " + AlgorithmNamesText());
     }
     const YamlMap a = algos.Map(name);
     SuiteAlgorithm alg;

@@ -124,7 +124,8 @@ TrainBenchmark BenchmarkTrain(const Scene& scene, const std::string& backend,
   train.seed = options.seed;
 
   const auto t0 = std::chrono::steady_clock::now();
-  RetractionEnvironment env(std::make_unique<RetractionTask>(scene, MakeBackend(backend, scene)));
+  const auto made = MakeRetractionEnvironment(scene, backend);
+  RetractionEnvironment& env = *made;
   std::optional<Demonstrations> demos, warm;
   if (train.gail.enabled) {  // throughput only: the plain scripted expert, 35 episodes
     ExpertPolicy expert;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <tuple>
 
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
@@ -46,7 +47,7 @@ nlohmann::json WriteEvaluationFile(const std::filesystem::path& run_dir, const G
   return j;
 }
 
-void SetEvaluationGrid(Scene& scene, const std::string& text, const std::string& option) {
+std::pair<int, int> ParseGridSize(const std::string& text, const std::string& option) {
   int nx = 0, ny = 0;
   char x = 0;
   std::istringstream in(text);
@@ -55,8 +56,11 @@ void SetEvaluationGrid(Scene& scene, const std::string& text, const std::string&
       ny > 100) {
     throw Error(option + ": expected NXxNY with 1..100 each, e.g. 7x7, got \"" + text + "\"");
   }
-  scene.evaluation_grid.nx = nx;
-  scene.evaluation_grid.ny = ny;
+  return {nx, ny};
+}
+
+void SetEvaluationGrid(Scene& scene, const std::string& text, const std::string& option) {
+  std::tie(scene.evaluation_grid.nx, scene.evaluation_grid.ny) = ParseGridSize(text, option);
 }
 
 }  // namespace rb

@@ -20,6 +20,19 @@ RetractionEnvironment::RetractionEnvironment(std::unique_ptr<RetractionTask> tas
   if (!task_) throw Error("retraction environment: no task");
 }
 
+std::unique_ptr<RetractionEnvironment> MakeRetractionEnvironment(const Scene& scene,
+                                                                 const std::string& backend) {
+  return std::make_unique<RetractionEnvironment>(
+      std::make_unique<RetractionTask>(scene, MakeBackend(backend, scene)));
+}
+
+std::unique_ptr<RetractionEnvironment> MakeRetractionEnvironment(const Scene& scene,
+                                                                 const std::string& backend,
+                                                                 const Parameters& parameters) {
+  return std::make_unique<RetractionEnvironment>(
+      std::make_unique<RetractionTask>(scene, MakeBackend(backend, scene, parameters)));
+}
+
 std::vector<double> RetractionEnvironment::Reset(Rng& rng) {
   const Box& box = task_->scene().training_starts;
   Eigen::Vector3d start;

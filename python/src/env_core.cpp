@@ -5,17 +5,15 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "retractbench/backends/backend_names.h"
 #include "retractbench/common/error.h"
 #include "retractbench/render/exposure.h"
 
 namespace rb::py {
 
 bool EnvOptions::IsValid(std::string* why) const {
-  const std::vector<std::string> names = BackendNames();
-  if (std::find(names.begin(), names.end(), backend) == names.end()) {
-    std::string list;
-    for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-    *why = "backend: unknown backend \"" + backend + "\" (expected one of " + list + ")";
+  if (!IsBackendName(backend)) {
+    *why = "backend: unknown backend \"" + backend + "\" (expected one of " + BackendNamesText() + ")";
     return false;
   }
   if (max_episode_steps < 0 || max_episode_steps > 1000000) {
@@ -33,8 +31,7 @@ EnvCore::EnvCore(const EnvOptions& options) : options_(options) {
   const Parameters params = LoadBackendParameters(
       options_.backend, options_.parameters.empty() ? DefaultParametersPath(options_.backend)
                                                     : std::filesystem::path(options_.parameters));
-  env_ = std::make_unique<RetractionEnvironment>(
-      std::make_unique<RetractionTask>(scene_, MakeBackend(options_.backend, scene_, params)));
+  env_ = MakeRetractionEnvironment(scene_, options_.backend, params);
   if (options_.measure_exposure) {
     task().set_exposure_function([this](const Scene&, const TissueBackend& tissue) {
       return MeasureExposure(renderer(), FatSurfaceOf(tissue)).te;

@@ -1,6 +1,7 @@
 #include <iostream>
 
 #include "commands/commands.h"
+#include "retractbench/algorithms/algorithm_names.h"
 #include "retractbench/algorithms/bench.h"
 #include "retractbench/algorithms/train.h"
 #include "retractbench/common/error.h"
@@ -47,9 +48,7 @@ void AddBenchCommand(CLI::App& app) {
                     "Retraction: keep the run folder here (new or empty), e.g. for `eval`");
   train->add_flag("--json", topt->json, "Print one JSON object on stdout");
   train->callback([topt] {
-    if (topt->algo != "ppo" && topt->algo != "gail") {
-      throw Error("--algo: expected ppo or gail, got '" + topt->algo + "'");
-    }
+    CheckAlgorithmName(topt->algo, "--algo");
     nlohmann::json j;
     if (topt->task == "retraction") {
       TrainBenchmarkOptions o;

@@ -1,11 +1,10 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <sstream>
-
-#include "retractbench/common/error.h"
+#include <tuple>
 
 #include "commands/commands.h"
 #include "retractbench/reports/report.h"
+#include "retractbench/task/evaluation.h"
 
 namespace rb {
 
@@ -41,13 +40,7 @@ void AddReportCommand(CLI::App& app) {
     o.scene = opt->scene.empty() ? DefaultScenePath() : std::filesystem::path(opt->scene);
     o.curves.bins = opt->bins;
     o.max_episode_steps = opt->episode_steps;
-    if (!opt->grid.empty()) {
-      char x = 0;
-      std::istringstream in(opt->grid);
-      if (!(in >> o.grid_nx >> x >> o.grid_ny) || x != 'x' || o.grid_nx < 1 || o.grid_ny < 1) {
-        throw Error("--grid: expected NXxNY, e.g. 7x7, got \"" + opt->grid + "\"");
-      }
-    }
+    if (!opt->grid.empty()) std::tie(o.grid_nx, o.grid_ny) = ParseGridSize(opt->grid, "--grid");
     o.bootstrap.resamples = opt->resamples;
     o.bootstrap.seed = opt->bootstrap_seed;
     o.gnuplot.render = !opt->no_render;

@@ -13,6 +13,7 @@
 #include "retractbench/reports/report.h"
 #include "retractbench/runner/executor.h"
 #include "retractbench/runner/job.h"
+#include "retractbench/suite/train_run.h"
 #include "retractbench/task/retraction_environment.h"
 
 namespace rb {
@@ -23,7 +24,7 @@ namespace {
 // so the estimate is optimistic; docs/PERFORMANCE.md records measured totals.
 double MeasureThroughput(const SuiteConfig& suite) {
   const Scene scene = suite.LoadSuiteScene();
-  RetractionEnvironment env(std::make_unique<RetractionTask>(scene, MakeBackend(suite.backends[0], scene)));
+  const auto env = MakeRetractionEnvironment(scene, suite.backends[0]);
   TrainOptions o = suite.algorithms[0].options;
   o.max_steps = 20'000;
   o.gail.enabled = false;
@@ -31,7 +32,7 @@ double MeasureThroughput(const SuiteConfig& suite) {
   o.extrinsic.enabled = true;
   const auto dir = std::filesystem::temp_directory_path() / ("rb-estimate-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
-  const double rate = Train(o, env, nullptr, dir).env_steps_per_s;
+  const double rate = Train(o, *env, nullptr, dir).env_steps_per_s;
   std::filesystem::remove_all(dir);
   return rate;
 }
@@ -60,7 +61,7 @@ void AddRunCommand(CLI::App& app) {
     // The demonstrations are read now: a missing or bad file would otherwise fail only inside
     // the first GAIL job, after other jobs had run.
     for (const SuiteAlgorithm& a : suite.algorithms) {
-      if (a.options.gail.enabled || a.options.behavioral_cloning.enabled) {
+      if (UsesDemonstrations(a.options)) {
         LoadDemonstrations(suite.demos_path, suite.LoadSuiteScene());
         break;
       }

@@ -2,14 +2,15 @@
 #include <iostream>
 
 #include "commands/commands.h"
+#include "retractbench/algorithms/algorithm_names.h"
 #include "retractbench/algorithms/bench.h"
 #include "retractbench/algorithms/demonstrations.h"
 #include "retractbench/algorithms/train.h"
-#include "retractbench/common/atomic_file.h"
 #include "retractbench/common/dir_lock.h"
 #include "retractbench/common/error.h"
 #include "retractbench/demos/demo_file.h"
 #include "retractbench/suite/manifest.h"
+#include "retractbench/suite/train_run.h"
 #include "retractbench/task/retraction_environment.h"
 
 namespace rb {
@@ -23,11 +24,7 @@ struct TrainCommandOptions {
 };
 
 std::unique_ptr<Environment> MakeEnvironment(const std::string& task, const std::string& backend) {
-  if (task == "retraction") {
-    const Scene scene = LoadScene(DefaultScenePath());
-    return std::make_unique<RetractionEnvironment>(
-        std::make_unique<RetractionTask>(scene, MakeBackend(backend, scene)));
-  }
+  if (task == "retraction") return MakeRetractionEnvironment(LoadScene(DefaultScenePath()), backend);
   if (task == "cartpole" || task == "acrobot") return MakeValidationEnvironment(task);
   throw Error("--task: expected retraction, cartpole or acrobot, got '" + task + "'");
 }
@@ -61,9 +58,7 @@ void AddTrainCommand(CLI::App& app) {
                   "Hyperparameter YAML (default data/hyperparameters/TASK-ALGO.yaml)");
   cmd->add_flag("--json", opt->json, "Print one JSON object on stdout");
   cmd->callback([opt] {
-    if (opt->algo != "ppo" && opt->algo != "gail") {
-      throw Error("--algo: expected ppo or gail, got '" + opt->algo + "'");
-    }
+    CheckAlgorithmName(opt->algo, "--algo");
     const std::filesystem::path preset =
         opt->hyper.empty() ? PresetPath(DataDir(), opt->task, opt->algo)
                            : std::filesystem::path(opt->hyper);
@@ -72,20 +67,21 @@ void AddTrainCommand(CLI::App& app) {
     if (opt->steps > 0) options.max_steps = opt->steps;
     auto env = MakeEnvironment(opt->task, opt->backend);
     std::optional<Demonstrations> demos;
-    if (options.gail.enabled || options.behavioral_cloning.enabled) demos = DemosFor(*opt, *env);
+    if (UsesDemonstrations(options)) demos = DemosFor(*opt, *env);
 
     const std::filesystem::path run_dir = opt->out;
     const DirLock lock(run_dir);  // one training per run folder
-    nlohmann::json manifest = MakeManifest(
-        {"train", opt->task, opt->algo, opt->task == "retraction" ? opt->backend : "",
-         opt->seed, static_cast<long long>(options.max_steps)});
-    manifest["hyperparameters_file"] = preset.string();
-    if (opt->task == "retraction") manifest["max_episode_steps"] = LoadScene(DefaultScenePath()).task.max_steps;
-    WriteFileAtomic(run_dir / "manifest.json", manifest.dump(2) + "\n");
-    const TrainResult r = Train(options, *env, demos ? &*demos : nullptr, run_dir);
-    manifest["end_time"] = UtcNow();
-    manifest["finished"] = r.finished;
-    WriteFileAtomic(run_dir / "manifest.json", manifest.dump(2) + "\n");
+    TrainRunOptions run;
+    run.run_dir = run_dir;
+    run.manifest = [&] {
+      nlohmann::json manifest = MakeManifest(
+          {"train", opt->task, opt->algo, opt->task == "retraction" ? opt->backend : "",
+           opt->seed, static_cast<long long>(options.max_steps)});
+      manifest["hyperparameters_file"] = preset.string();
+      if (opt->task == "retraction") manifest["max_episode_steps"] = LoadScene(DefaultScenePath()).task.max_steps;
+      return manifest;
+    };
+    const TrainResult r = TrainRun(options, *env, demos ? &*demos : nullptr, run).result;
 
     nlohmann::json j = {{"task", opt->task},
                         {"algo", opt->algo},

@@ -5,9 +5,9 @@
 #include "retractbench/algorithms/train.h"
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
-#include "retractbench/common/json_file.h"
 #include "retractbench/demos/demo_file.h"
 #include "retractbench/suite/manifest.h"
+#include "retractbench/suite/train_run.h"
 #include "retractbench/task/evaluation.h"
 #include "retractbench/task/exposure.h"
 #include "retractbench/task/frames.h"
@@ -38,14 +38,17 @@ JobOutcome RunJob(const SuiteConfig& suite, const SuiteJob& job,
   TrainOptions options = algo.options;
   options.seed = job.seed;
 
-  // The manifest keeps its first start time across resumes.
-  nlohmann::json manifest;
-  const auto manifest_path = dir / "manifest.json";
-  if (std::filesystem::exists(manifest_path)) {
-    manifest = LoadJsonFile(manifest_path);
-  } else {
-    manifest = MakeManifest({"suite", "retraction", algo.algorithm, job.backend, job.seed,
-                             static_cast<long long>(options.max_steps)});
+  const auto env = MakeRetractionEnvironment(scene, job.backend);
+  std::optional<Demonstrations> demos;
+  if (UsesDemonstrations(options)) demos = LoadDemonstrations(algo.demos_path, scene);
+  TrainRunOptions run;
+  run.run_dir = dir;
+  run.keep_existing_manifest = true;  // the manifest keeps its first start time across resumes
+  run.end_time_key = "train_end_time";  // end_time and finished follow the evaluations
+  run.record_finished = false;
+  run.manifest = [&] {
+    nlohmann::json manifest = MakeManifest({"suite", "retraction", algo.algorithm, job.backend,
+                                            job.seed, static_cast<long long>(options.max_steps)});
     manifest["suite"] = suite.name;
     manifest["suite_file"] = suite.source.string();
     manifest["hyperparameters_file"] = algo.hyperparameters.string();
@@ -59,20 +62,12 @@ JobOutcome RunJob(const SuiteConfig& suite, const SuiteJob& job,
     // The episode cap (the suite's episode_steps or the scene's), so a report of copied run
     // folders normalises returns and tells successes from truncations without being told.
     manifest["max_episode_steps"] = scene.task.max_steps;
-    WriteFileAtomic(manifest_path, manifest.dump(2) + "\n");
-  }
-
-  RetractionEnvironment env(std::make_unique<RetractionTask>(scene, MakeBackend(job.backend, scene)));
-  std::optional<Demonstrations> demos;
-  if (options.gail.enabled || options.behavioral_cloning.enabled) {
-    demos = LoadDemonstrations(algo.demos_path, scene);
-  }
-  const TrainResult trained = Train(options, env, demos ? &*demos : nullptr, dir);
-  out.final_mean_return = trained.final_mean_return;
-  if (!manifest.contains("train_end_time")) {
-    manifest["train_end_time"] = UtcNow();
-    WriteFileAtomic(manifest_path, manifest.dump(2) + "\n");
-  }
+    return manifest;
+  };
+  TrainedRun trained = TrainRun(options, *env, demos ? &*demos : nullptr, run);
+  out.final_mean_return = trained.result.final_mean_return;
+  nlohmann::json& manifest = trained.manifest;
+  const auto manifest_path = dir / "manifest.json";
 
   // Evaluation: one file per backend, so a killed job redoes only what is missing.
   Renderer renderer(scene);

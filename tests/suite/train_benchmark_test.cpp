@@ -15,8 +15,7 @@ class TrainBenchmarkTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     scene_ = std::make_unique<Scene>(LoadScene(DefaultScenePath()));
-    env_ = std::make_unique<RetractionEnvironment>(
-        std::make_unique<RetractionTask>(*scene_, MakeBackend("bullet", *scene_)));
+    env_ = MakeRetractionEnvironment(*scene_, "bullet");
   }
   static void TearDownTestSuite() {
     env_.reset();

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "retractbench/task/episode.h"
@@ -30,8 +31,9 @@ nlohmann::json ToJson(const GridEvaluation& e);
 nlohmann::json WriteEvaluationFile(const std::filesystem::path& run_dir, const GridEvaluation& e,
                                    const std::filesystem::path& recorded_run_dir = {});
 
-// "NXxNY" (1..100 each, e.g. "7x7") -> the scene's evaluation grid size; throws rb::Error naming
-// `option` otherwise. The grid keeps the scene's extent.
+// "NXxNY" (1..100 each, e.g. "7x7") -> {NX, NY}; throws rb::Error naming `option` otherwise.
+std::pair<int, int> ParseGridSize(const std::string& text, const std::string& option);
+// The same as the scene's evaluation grid size. The grid keeps the scene's extent.
 void SetEvaluationGrid(Scene& scene, const std::string& text, const std::string& option);
 
 }  // namespace rb

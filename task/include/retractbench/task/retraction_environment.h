@@ -32,6 +32,14 @@ class RetractionEnvironment final : public Environment {
   std::unique_ptr<RetractionTask> task_;
 };
 
+// The task on backend `backend` (settled) with its shipped parameters, or with `parameters`, as
+// the algorithms see it: the one way training, benchmarks and the Python module build it.
+std::unique_ptr<RetractionEnvironment> MakeRetractionEnvironment(const Scene& scene,
+                                                                 const std::string& backend);
+std::unique_ptr<RetractionEnvironment> MakeRetractionEnvironment(const Scene& scene,
+                                                                 const std::string& backend,
+                                                                 const Parameters& parameters);
+
 // A trained network acting on the task (for evaluation and `episode --policy RUN_DIR`).
 // Stochastic sampling as ML-Agents does at inference by default; greedy as an option.
 class NetworkPolicy final : public TaskPolicy {
