@@ -1,4 +1,4 @@
-#include "retractbench/suite/retraction_environment.h"
+#include "retractbench/task/retraction_environment.h"
 
 #include "retractbench/common/error.h"
 
@@ -18,6 +18,19 @@ int BranchIndexOfBeta(int beta) {
 RetractionEnvironment::RetractionEnvironment(std::unique_ptr<RetractionTask> task)
     : task_(std::move(task)) {
   if (!task_) throw Error("retraction environment: no task");
+}
+
+std::unique_ptr<RetractionEnvironment> MakeRetractionEnvironment(const Scene& scene,
+                                                                 const std::string& backend) {
+  return std::make_unique<RetractionEnvironment>(
+      std::make_unique<RetractionTask>(scene, MakeBackend(backend, scene)));
+}
+
+std::unique_ptr<RetractionEnvironment> MakeRetractionEnvironment(const Scene& scene,
+                                                                 const std::string& backend,
+                                                                 const Parameters& parameters) {
+  return std::make_unique<RetractionEnvironment>(
+      std::make_unique<RetractionTask>(scene, MakeBackend(backend, scene, parameters)));
 }
 
 std::vector<double> RetractionEnvironment::Reset(Rng& rng) {
