@@ -11,6 +11,7 @@ add_library(rb_backends
   registry.cpp
   bullet/bullet_tissue.cpp
   bullet/xpbd_sheet.cpp
+  bullet/substep_loops.cpp
   simbody/sheet_forces.cpp
 )
 # The Simbody backend's force loops (simbody/sheet_forces.cpp) vectorise only where GCC may
@@ -18,6 +19,13 @@ add_library(rb_backends
 # errno, no floating-point traps are used). No contraction into FMA, so a build with FMA computes
 # the same bits as one without.
 set_source_files_properties(simbody/sheet_forces.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
+# The Bullet backend's XPBD kernels: its AVX-512F path (target("avx512f"), which GCC lets use FMA)
+# must not contract a * b + c, or it would differ from the SSE2 and scalar paths in the last bit.
+# The substep loops' select vectorises only without trapping math (no traps are used).
+set_source_files_properties(bullet/xpbd_sheet.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
+set_source_files_properties(bullet/substep_loops.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
 
 # The Simbody backend is compiled as C++17: Simbody 3.7's index types (SimTK_DEFINE_UNIQUE_INDEX_TYPE)

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <functional>
 
+#include "bullet/substep_loops.h"
 #include "bullet/xpbd_sheet.h"
 #include "retractbench/backends/sheet_elasticity.h"
 #include "retractbench/common/error.h"
@@ -154,7 +155,7 @@ class EllipsoidShape final : public btConvexInternalShape {
 
 class BulletTissue final : public TissueBackend {
  public:
-  BulletTissue(const Scene& scene, const Parameters& params)
+  BulletTissue(const Scene& scene, const Parameters& params, const BulletOptions& options)
       : scene_(scene),
         params_(params),
         lattice_(MakeFlapLattice(scene, params.GetInt("nodes_x"), params.GetInt("nodes_y"))),
@@ -165,7 +166,7 @@ class BulletTissue final : public TissueBackend {
         friction_(params.Get("friction")),
         springs_(MakeSheetSprings(lattice_, params.Get("stretch_stiffness"), params.Get("shear_stiffness"))),
         hinges_(MakeBendingHinges(lattice_)),
-        sheet_(springs_, hinges_, lattice_.size(), params.Get("plate_bending")) {
+        sheet_(springs_, hinges_, lattice_.size(), params.Get("plate_bending"), options.kernels) {
     TissueState initial;
     initial.x = lattice_.draped;
     initial.v.assign(lattice_.size(), Eigen::Vector3d::Zero());
@@ -386,17 +387,24 @@ class BulletTissue final : public TissueBackend {
       prepared_h_ = h;
       prepared_w_ = pass_w_;
     }
-    for (int sub = 1; sub <= xpbd_substeps_; ++sub) {
-      pass_start_ = pass_x_;
-      const double f = double(sub) / xpbd_substeps_;
-      for (int i = 0; i < n; ++i) {
-        if (pass_w_[i] > 0) {
-          pass_v_[i] += g * h;
-          pass_x_[i] += pass_v_[i] * h;
-        } else {
-          pass_x_[i] = pass_q_[i] + (pass_goal_[i] - pass_q_[i]) * f;
-        }
+    // The substep loops run over flat arrays (substep_loops.h): which nodes are dynamic, and g h,
+    // per element.
+    pass_dynamic_.resize(3 * n);
+    pass_gh_.resize(3 * n);
+    pass_start_.resize(n);
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < 3; ++k) {
+        pass_dynamic_[3 * i + k] = pass_w_[i] > 0 ? 1.0 : 0.0;
+        pass_gh_[3 * i + k] = g[k] * h;
       }
+    }
+    double* x = pass_x_.data()->data();
+    double* v = pass_v_.data()->data();
+    double* start = pass_start_.data()->data();
+    for (int sub = 1; sub <= xpbd_substeps_; ++sub) {
+      const double f = double(sub) / xpbd_substeps_;
+      PredictSubstep(sheet_.kernels(), 3 * n, pass_dynamic_.data(), pass_gh_.data(), h, pass_q_.data()->data(),
+                     pass_goal_.data()->data(), f, start, v, x);
       sheet_.BeginStep();
       for (int it = 0; it < xpbd_iterations_; ++it) {
         // The normals, refreshed every fourth sweep (and every substep): held for a whole step of
@@ -408,9 +416,7 @@ class BulletTissue final : public TissueBackend {
         sheet_.Sweep(&pass_x_, it % 2 == 1);
         ProjectContacts();
       }
-      for (int i = 0; i < n; ++i) {
-        if (pass_w_[i] > 0) pass_v_[i] = (pass_x_[i] - pass_start_[i]) / h;
-      }
+      SubstepVelocities(sheet_.kernels(), 3 * n, x, start, h, v);
     }
     const double keep = 1 - body->m_cfg.kDP;
     for (int i = 0; i < n; ++i) {
@@ -547,6 +553,7 @@ class BulletTissue final : public TissueBackend {
   std::vector<Contact> contacts_;
   std::vector<Eigen::Vector3d> pass_q_;  // positions at the step's start
   std::vector<Eigen::Vector3d> pass_goal_, pass_v_, pass_start_;  // Bullet's prediction; substep
+  std::vector<double> pass_dynamic_, pass_gh_;  // per element: 1 if the node is dynamic; g h (m/s)
 
   std::unique_ptr<btSoftBodyRigidBodyCollisionConfiguration> config_;
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
@@ -569,7 +576,12 @@ class BulletTissue final : public TissueBackend {
 }  // namespace
 
 std::unique_ptr<TissueBackend> MakeBulletTissue(const Scene& scene, const Parameters& parameters) {
-  return std::make_unique<BulletTissue>(scene, parameters);
+  return MakeBulletTissue(scene, parameters, BulletOptions{});
+}
+
+std::unique_ptr<TissueBackend> MakeBulletTissue(const Scene& scene, const Parameters& parameters,
+                                                const BulletOptions& options) {
+  return std::make_unique<BulletTissue>(scene, parameters, options);
 }
 
 }  // namespace rb

@@ -5,16 +5,38 @@
 // node share it: their tangents depend only on the node) instead of one per hinge. A sweep does
 // the same arithmetic as ProjectSprings + ProjectBending up to round-off (tests/backends).
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "retractbench/backends/sheet_elasticity.h"
 
 namespace rb {
 
+// How many constraints the sweeps and normals project at once. Every path does the same IEEE
+// double operations in the same order per constraint (no fused multiply-add anywhere), and within
+// one colour no two constraints share a node, so all of them give the same bits; they differ only
+// in speed. kAuto takes the widest the CPU supports (checked once, at construction).
+enum class XpbdKernels {
+  kAuto,
+  kScalar,  // one at a time (portable)
+  kSse2,    // two (x86-64 baseline)
+  kAvx2,    // four (AVX2; loads and stores lane by lane)
+  kAvx512,  // eight (AVX-512F; hardware gathers and scatters)
+};
+
+// Whether this CPU (and build) can run `k`; kAuto always can.
+bool XpbdKernelsSupported(XpbdKernels k);
+// "auto", "scalar", "sse2", "avx2", "avx512".
+std::string XpbdKernelsName(XpbdKernels k);
+
 class XpbdSheet {
  public:
+  // Throws rb::Error if `kernels` is not supported here (XpbdKernelsSupported).
   XpbdSheet(const std::vector<SheetSpring>& springs, const std::vector<BendingHinge>& hinges,
-            int nodes, double rigidity);
+            int nodes, double rigidity, XpbdKernels kernels = XpbdKernels::kAuto);
+
+  // The path the sweeps take (never kAuto).
+  XpbdKernels kernels() const { return kernels_; }
 
   // Prepares the coefficients for a (sub)step of h seconds with inverse masses w (1/kg per node;
   // 0: pinned or driven). Call again whenever either changes.
@@ -35,9 +57,10 @@ class XpbdSheet {
   void HingeSweep(std::vector<Eigen::Vector3d>& x, bool reverse);
 
   // Structure of arrays, in colour order (xpbd_sheet.cpp): within one colour no two constraints
-  // share a node, so they are projected two at a time (SSE2) in any order.
+  // share a node, so they are projected several at a time (kernels_) in any order.
   struct Springs {
     std::vector<int> a, b;
+    std::vector<int> a3, b3;         // 3 a, 3 b: offsets into the flat position array
     std::vector<double> rest;        // m
     std::vector<double> compliance;  // 1/k, m/N
     std::vector<double> alpha, wa, wb, inv_den;  // compliance / h^2; inverse masses; 1 / (wa + wb + alpha)
@@ -46,6 +69,7 @@ class XpbdSheet {
   } springs_;
   struct Hinges {
     std::vector<int> a, b, c;
+    std::vector<int> a3, b3, c3;     // 3 a, 3 b, 3 c
     std::vector<double> rest;        // m
     std::vector<double> compliance;  // 1 / (D w_h)
     std::vector<double> alpha, wa, wb2, wc, wsum;  // wa, 2 wb, wc; wa + 4 wb + wc
@@ -57,6 +81,12 @@ class XpbdSheet {
     double eps2;
   };
   std::vector<NodeFrame> frames_;        // one per node that centres a hinge
+  // The same frames as structure of arrays for the wide kernels: node index, 3 * node indices.
+  struct Frames {
+    std::vector<int> node, node3, xl3, xr3, yd3, yu3;
+    std::vector<double> eps2;
+  } frame_soa_;
+  XpbdKernels kernels_ = XpbdKernels::kScalar;
   std::vector<Eigen::Vector3d> normal_;  // per node
   std::vector<double> normal2_;          // |normal|^2 per node
   bool bending_ = false;
