@@ -268,6 +268,24 @@ RB_AVX2 inline void Scatter4(__m256d v, double* p, const int* o, int d) {
   _mm_storeh_pd(p + o[3] + d, hi);
 }
 
+// Four nodes' x, y and z (each vector lane k: node o[k] / 3): (x, y) of each node in one 16-byte
+// load and z alone, fewer loads and stores than three lane-by-lane gathers.
+RB_AVX2 inline void GatherXyz4(const double* p, const int* o, __m256d* x, __m256d* y, __m256d* z) {
+  const __m256d xy02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p + o[0])), _mm_loadu_pd(p + o[2]), 1);
+  const __m256d xy13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p + o[1])), _mm_loadu_pd(p + o[3]), 1);
+  *x = _mm256_unpacklo_pd(xy02, xy13);
+  *y = _mm256_unpackhi_pd(xy02, xy13);
+  *z = Gather4(p, o, 2);
+}
+RB_AVX2 inline void ScatterXyz4(__m256d x, __m256d y, __m256d z, double* p, const int* o) {
+  const __m256d xy02 = _mm256_unpacklo_pd(x, y), xy13 = _mm256_unpackhi_pd(x, y);
+  _mm_storeu_pd(p + o[0], _mm256_castpd256_pd128(xy02));
+  _mm_storeu_pd(p + o[1], _mm256_castpd256_pd128(xy13));
+  _mm_storeu_pd(p + o[2], _mm256_extractf128_pd(xy02, 1));
+  _mm_storeu_pd(p + o[3], _mm256_extractf128_pd(xy13, 1));
+  Scatter4(z, p, o, 2);
+}
+
 // Springs [i, end) of one colour, four at a time; returns where it stopped (end minus < 4).
 RB_AVX2 int SpringsAvx2(double* p, const int* a3, const int* b3, const double* rest, const double* alpha,
                         const double* wa, const double* wb, const double* inv_den, double* lambda, int i,
@@ -276,8 +294,9 @@ RB_AVX2 int SpringsAvx2(double* p, const int* a3, const int* b3, const double* r
   for (; i + 3 < end; i += 4) {
     const int* oa = a3 + i;
     const int* ob = b3 + i;
-    const __m256d ax = Gather4(p, oa, 0), ay = Gather4(p, oa, 1), az = Gather4(p, oa, 2);
-    const __m256d bx = Gather4(p, ob, 0), by = Gather4(p, ob, 1), bz = Gather4(p, ob, 2);
+    __m256d ax, ay, az, bx, by, bz;
+    GatherXyz4(p, oa, &ax, &ay, &az);
+    GatherXyz4(p, ob, &bx, &by, &bz);
     const __m256d dx = _mm256_sub_pd(ax, bx), dy = _mm256_sub_pd(ay, by), dz = _mm256_sub_pd(az, bz);
     const __m256d len = _mm256_sqrt_pd(
         _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz)));
@@ -289,12 +308,10 @@ RB_AVX2 int SpringsAvx2(double* p, const int* a3, const int* b3, const double* r
     _mm256_storeu_pd(lambda + i, _mm256_add_pd(lam, dl));
     const __m256d t = _mm256_div_pd(dl, _mm256_max_pd(len, tiny));
     const __m256d ta = _mm256_mul_pd(_mm256_loadu_pd(wa + i), t), tb = _mm256_mul_pd(_mm256_loadu_pd(wb + i), t);
-    Scatter4(_mm256_add_pd(ax, _mm256_mul_pd(ta, dx)), p, oa, 0);
-    Scatter4(_mm256_add_pd(ay, _mm256_mul_pd(ta, dy)), p, oa, 1);
-    Scatter4(_mm256_add_pd(az, _mm256_mul_pd(ta, dz)), p, oa, 2);
-    Scatter4(_mm256_sub_pd(bx, _mm256_mul_pd(tb, dx)), p, ob, 0);
-    Scatter4(_mm256_sub_pd(by, _mm256_mul_pd(tb, dy)), p, ob, 1);
-    Scatter4(_mm256_sub_pd(bz, _mm256_mul_pd(tb, dz)), p, ob, 2);
+    ScatterXyz4(_mm256_add_pd(ax, _mm256_mul_pd(ta, dx)), _mm256_add_pd(ay, _mm256_mul_pd(ta, dy)),
+                _mm256_add_pd(az, _mm256_mul_pd(ta, dz)), p, oa);
+    ScatterXyz4(_mm256_sub_pd(bx, _mm256_mul_pd(tb, dx)), _mm256_sub_pd(by, _mm256_mul_pd(tb, dy)),
+                _mm256_sub_pd(bz, _mm256_mul_pd(tb, dz)), p, ob);
   }
   return i;
 }
@@ -307,10 +324,11 @@ RB_AVX2 int HingesAvx2(double* p, const double* n, const double* n2, const int* 
     const int* oa = a3 + i;
     const int* ob = b3 + i;
     const int* oc = c3 + i;
-    const __m256d ax = Gather4(p, oa, 0), ay = Gather4(p, oa, 1), az = Gather4(p, oa, 2);
-    const __m256d bx = Gather4(p, ob, 0), by = Gather4(p, ob, 1), bz = Gather4(p, ob, 2);
-    const __m256d cx = Gather4(p, oc, 0), cy = Gather4(p, oc, 1), cz = Gather4(p, oc, 2);
-    const __m256d nx = Gather4(n, ob, 0), ny = Gather4(n, ob, 1), nz = Gather4(n, ob, 2);
+    __m256d ax, ay, az, bx, by, bz, cx, cy, cz, nx, ny, nz;
+    GatherXyz4(p, oa, &ax, &ay, &az);
+    GatherXyz4(p, ob, &bx, &by, &bz);
+    GatherXyz4(p, oc, &cx, &cy, &cz);
+    GatherXyz4(n, ob, &nx, &ny, &nz);
     const __m256d nn = _mm256_set_pd(n2[b[i + 3]], n2[b[i + 2]], n2[b[i + 1]], n2[b[i]]);
     const __m256d kx = _mm256_add_pd(_mm256_sub_pd(ax, _mm256_mul_pd(two, bx)), cx);
     const __m256d ky = _mm256_add_pd(_mm256_sub_pd(ay, _mm256_mul_pd(two, by)), cy);
@@ -324,15 +342,12 @@ RB_AVX2 int HingesAvx2(double* p, const double* n, const double* n2, const int* 
     _mm256_storeu_pd(lambda + i, _mm256_add_pd(lam, dl));
     const __m256d dx = _mm256_mul_pd(dl, nx), dy = _mm256_mul_pd(dl, ny), dz = _mm256_mul_pd(dl, nz);
     const __m256d va = _mm256_loadu_pd(wa + i), vb = _mm256_loadu_pd(wb2 + i), vc = _mm256_loadu_pd(wc + i);
-    Scatter4(_mm256_add_pd(ax, _mm256_mul_pd(va, dx)), p, oa, 0);
-    Scatter4(_mm256_add_pd(ay, _mm256_mul_pd(va, dy)), p, oa, 1);
-    Scatter4(_mm256_add_pd(az, _mm256_mul_pd(va, dz)), p, oa, 2);
-    Scatter4(_mm256_sub_pd(bx, _mm256_mul_pd(vb, dx)), p, ob, 0);
-    Scatter4(_mm256_sub_pd(by, _mm256_mul_pd(vb, dy)), p, ob, 1);
-    Scatter4(_mm256_sub_pd(bz, _mm256_mul_pd(vb, dz)), p, ob, 2);
-    Scatter4(_mm256_add_pd(cx, _mm256_mul_pd(vc, dx)), p, oc, 0);
-    Scatter4(_mm256_add_pd(cy, _mm256_mul_pd(vc, dy)), p, oc, 1);
-    Scatter4(_mm256_add_pd(cz, _mm256_mul_pd(vc, dz)), p, oc, 2);
+    ScatterXyz4(_mm256_add_pd(ax, _mm256_mul_pd(va, dx)), _mm256_add_pd(ay, _mm256_mul_pd(va, dy)),
+                _mm256_add_pd(az, _mm256_mul_pd(va, dz)), p, oa);
+    ScatterXyz4(_mm256_sub_pd(bx, _mm256_mul_pd(vb, dx)), _mm256_sub_pd(by, _mm256_mul_pd(vb, dy)),
+                _mm256_sub_pd(bz, _mm256_mul_pd(vb, dz)), p, ob);
+    ScatterXyz4(_mm256_add_pd(cx, _mm256_mul_pd(vc, dx)), _mm256_add_pd(cy, _mm256_mul_pd(vc, dy)),
+                _mm256_add_pd(cz, _mm256_mul_pd(vc, dz)), p, oc);
   }
   return i;
 }
@@ -421,12 +436,13 @@ RB_AVX2 int NormalsAvx2(const double* p, const int* node, const int* node3, cons
                         int end) {
   const __m256d scale = _mm256_set1_pd(1 + kNormalFade2);
   for (; i + 3 < end; i += 4) {
-    const __m256d ux = _mm256_sub_pd(Gather4(p, xr3 + i, 0), Gather4(p, xl3 + i, 0));
-    const __m256d uy = _mm256_sub_pd(Gather4(p, xr3 + i, 1), Gather4(p, xl3 + i, 1));
-    const __m256d uz = _mm256_sub_pd(Gather4(p, xr3 + i, 2), Gather4(p, xl3 + i, 2));
-    const __m256d vx = _mm256_sub_pd(Gather4(p, yu3 + i, 0), Gather4(p, yd3 + i, 0));
-    const __m256d vy = _mm256_sub_pd(Gather4(p, yu3 + i, 1), Gather4(p, yd3 + i, 1));
-    const __m256d vz = _mm256_sub_pd(Gather4(p, yu3 + i, 2), Gather4(p, yd3 + i, 2));
+    __m256d rx, ry, rz, lx, ly, lz, dx, dy, dz, tx, ty, tz;  // x[xr], x[xl], x[yd], x[yu]
+    GatherXyz4(p, xr3 + i, &rx, &ry, &rz);
+    GatherXyz4(p, xl3 + i, &lx, &ly, &lz);
+    GatherXyz4(p, yd3 + i, &dx, &dy, &dz);
+    GatherXyz4(p, yu3 + i, &tx, &ty, &tz);
+    const __m256d ux = _mm256_sub_pd(rx, lx), uy = _mm256_sub_pd(ry, ly), uz = _mm256_sub_pd(rz, lz);
+    const __m256d vx = _mm256_sub_pd(tx, dx), vy = _mm256_sub_pd(ty, dy), vz = _mm256_sub_pd(tz, dz);
     const __m256d mx = _mm256_sub_pd(_mm256_mul_pd(uy, vz), _mm256_mul_pd(uz, vy));
     const __m256d my = _mm256_sub_pd(_mm256_mul_pd(uz, vx), _mm256_mul_pd(ux, vz));
     const __m256d mz = _mm256_sub_pd(_mm256_mul_pd(ux, vy), _mm256_mul_pd(uy, vx));
@@ -434,9 +450,7 @@ RB_AVX2 int NormalsAvx2(const double* p, const int* node, const int* node3, cons
         _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(mx, mx), _mm256_mul_pd(my, my)), _mm256_mul_pd(mz, mz));
     const __m256d s = _mm256_sqrt_pd(_mm256_div_pd(_mm256_add_pd(m2, _mm256_loadu_pd(eps2 + i)), scale));
     const __m256d nx = _mm256_div_pd(mx, s), ny = _mm256_div_pd(my, s), nz = _mm256_div_pd(mz, s);
-    Scatter4(nx, n, node3 + i, 0);
-    Scatter4(ny, n, node3 + i, 1);
-    Scatter4(nz, n, node3 + i, 2);
+    ScatterXyz4(nx, ny, nz, n, node3 + i);
     const __m256d nn =
         _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(nx, nx), _mm256_mul_pd(ny, ny)), _mm256_mul_pd(nz, nz));
     Scatter4(nn, n2, node + i, 0);
