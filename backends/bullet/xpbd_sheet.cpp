@@ -140,8 +140,8 @@ void XpbdSheet::BeginStep() {
 }
 
 // The projections, one constraint (scalar) or two (SSE2) at a time. Both do the same IEEE
-// operations in the same order (no fused multiply-add: the build does not enable FMA), so the
-// two paths give the same bits.
+// operations in the same order (no fused multiply-add: this file is compiled with
+// -ffp-contract=off, backends/CMakeLists.txt), so the two paths give the same bits.
 namespace {
 
 // Spring: d = xa - xb, len = |d|, dl = (rest - len - alpha lambda) / (wa + wb + alpha);
@@ -248,8 +248,9 @@ inline void HingeTwo(double* a0, double* a1, double* b0, double* b1, double* c0,
 
 #if defined(RB_XPBD_WIDE)
 // The wide kernels: the SSE2 kernels' operations lane for lane (0 - c for -c, an and-mask for
-// the len >= 1e-12 test), compiled for AVX2 or AVX-512F alone. Not "fma": with it GCC would
-// contract a * b + c into fused multiply-adds (-ffp-contract=fast) and change the bits.
+// the len >= 1e-12 test), compiled for AVX2 or AVX-512F. AVX-512F lets GCC use FMA, and its
+// default -ffp-contract=fast would turn a * b + c into fused multiply-adds and change the bits:
+// hence -ffp-contract=off for this file (check: objdump -d shows no vfmadd).
 #define RB_AVX2 __attribute__((target("avx2")))
 #define RB_AVX512 __attribute__((target("avx512f")))
 
