@@ -53,3 +53,4 @@ target_link_libraries(rb_backends PUBLIC rb_common Eigen3::Eigen PRIVATE PkgConf
 # Developer tool: times one backend (settle, grasped env steps/s) and prints JSON.
 add_executable(rb_bench_backend tools/bench_backend.cpp)
 target_link_libraries(rb_bench_backend PRIVATE rb_backends nlohmann_json::nlohmann_json)
+target_include_directories(rb_bench_backend PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # bullet/bullet_tissue.h

@@ -534,6 +534,14 @@ std::string XpbdKernelsName(XpbdKernels k) {
   return "?";
 }
 
+XpbdKernels ParseXpbdKernels(const std::string& name) {
+  for (XpbdKernels k : {XpbdKernels::kAuto, XpbdKernels::kScalar, XpbdKernels::kSse2, XpbdKernels::kAvx2,
+                        XpbdKernels::kAvx512}) {
+    if (name == XpbdKernelsName(k)) return k;
+  }
+  throw Error("unknown XPBD kernels '" + name + "' (expected auto, scalar, sse2, avx2 or avx512)");
+}
+
 void XpbdSheet::UpdateNormals(const std::vector<Eigen::Vector3d>& x) {
   // HingeNormal's formula (sheet_elasticity.cpp): m / sqrt((|m|^2 + eps2) / (1 + fade^2)).
   const int count = int(frames_.size());

@@ -28,6 +28,8 @@ enum class XpbdKernels {
 bool XpbdKernelsSupported(XpbdKernels k);
 // "auto", "scalar", "sse2", "avx2", "avx512".
 std::string XpbdKernelsName(XpbdKernels k);
+// The inverse; throws rb::Error naming the valid names.
+XpbdKernels ParseXpbdKernels(const std::string& name);
 
 class XpbdSheet {
  public:

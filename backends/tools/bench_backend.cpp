@@ -1,6 +1,7 @@
 // rb_bench_backend: times one tissue backend on the default flap and prints one JSON object.
 //
 //   rb_bench_backend --backend simbody [--set substeps=8 ...] [--seconds 2] [--scene FILE]
+//   rb_bench_backend --backend bullet --xpbd-kernels avx2     # force a SIMD path (xpbd_sheet.h)
 //
 // Protocol (the same for every backend): build and settle (wall time = settle_s); then repeat
 // until --seconds of stepping have passed: restore the rest state, grasp the nodes within the
@@ -18,6 +19,7 @@
 #include <limits>
 #include <string>
 
+#include "bullet/bullet_tissue.h"
 #include "retractbench/backends/geometry.h"
 #include "retractbench/backends/tissue.h"
 #include "retractbench/common/error.h"
@@ -41,6 +43,7 @@ int Run(int argc, char** argv) {
   std::filesystem::path scene_path = rb::DefaultScenePath();
   double seconds = 2;
   std::vector<std::pair<std::string, double>> overrides;
+  std::string kernels;  // empty: the backend's default (MakeBackend)
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&]() -> std::string {
@@ -53,6 +56,8 @@ int Run(int argc, char** argv) {
       scene_path = value();
     } else if (arg == "--seconds") {
       seconds = std::stod(value());
+    } else if (arg == "--xpbd-kernels") {
+      kernels = value();
     } else if (arg == "--set") {
       const std::string kv = value();
       const auto eq = kv.find('=');
@@ -60,7 +65,7 @@ int Run(int argc, char** argv) {
       overrides.emplace_back(kv.substr(0, eq), std::stod(kv.substr(eq + 1)));
     } else {
       throw rb::Error("unknown argument '" + arg +
-                      "' (expected --backend, --scene, --seconds, --set name=value)");
+                      "' (expected --backend, --scene, --seconds, --set name=value, --xpbd-kernels name)");
     }
   }
   const rb::Scene scene = rb::LoadScene(scene_path);
@@ -69,7 +74,16 @@ int Run(int argc, char** argv) {
 
   const auto t0 = Clock::now();
   const double c0 = CpuSeconds();
-  auto tissue = rb::MakeBackend(backend, scene, params);
+  std::unique_ptr<rb::TissueBackend> tissue;
+  if (kernels.empty()) {
+    tissue = rb::MakeBackend(backend, scene, params);
+  } else {
+    if (backend != "bullet") throw rb::Error("--xpbd-kernels: only for --backend bullet");
+    rb::BulletOptions options;
+    options.kernels = rb::ParseXpbdKernels(kernels);
+    tissue = rb::MakeBulletTissue(scene, params, options);
+    tissue->Settle();
+  }
   const double settle_s = Seconds(t0, Clock::now());
   const double settle_cpu_s = CpuSeconds() - c0;
   const rb::FlapLattice& lattice = tissue->lattice();
@@ -151,6 +165,7 @@ int Run(int argc, char** argv) {
   nlohmann::json o = nlohmann::json::object();
   for (const auto& [name, v] : overrides) o[name] = v;
   j["overrides"] = o;
+  if (!kernels.empty()) j["xpbd_kernels"] = kernels;
   std::cout << j.dump() << "\n";
   return 0;
 }
