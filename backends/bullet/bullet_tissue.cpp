@@ -388,7 +388,8 @@ class BulletTissue final : public TissueBackend {
       prepared_w_ = pass_w_;
     }
     // The substep loops run over flat arrays (substep_loops.h): which nodes are dynamic, and g h,
-    // per element.
+    // per element. They also update the kinematic nodes' pass_v_, which nothing reads (the copy
+    // back below skips those nodes).
     pass_dynamic_.resize(3 * n);
     pass_gh_.resize(3 * n);
     pass_start_.resize(n);

@@ -515,7 +515,8 @@ bool XpbdKernelsSupported(XpbdKernels k) {
 #endif
     case XpbdKernels::kAvx512:
 #if defined(RB_XPBD_WIDE)
-      return __builtin_cpu_supports("avx512f");
+      // Its colours' last few constraints go through the AVX2 kernels.
+      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx2");
 #else
       return false;
 #endif
