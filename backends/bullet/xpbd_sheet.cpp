@@ -58,7 +58,8 @@ XpbdSheet::XpbdSheet(const std::vector<SheetSpring>& springs, const std::vector<
   kernels_ = kernels;
   if (kernels_ == XpbdKernels::kAuto) {
     // AVX2 before AVX-512: on the project's machine (AMD EPYC, AVX-512F) the AVX-512 gathers and
-    // scatters made a sweep 1.6x slower than AVX2's lane-by-lane loads (docs/PERFORMANCE.md).
+    // scatters made a grasped step 1.7-2.3x slower than AVX2's lane-by-lane loads
+    // (docs/PERFORMANCE.md, rb_bench_backend --xpbd-kernels).
     for (XpbdKernels k : {XpbdKernels::kAvx2, XpbdKernels::kSse2, XpbdKernels::kScalar}) {
       if (XpbdKernelsSupported(k)) {
         kernels_ = k;
