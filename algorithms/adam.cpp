@@ -3,11 +3,18 @@
 #include <cmath>
 
 #include "retractbench/common/error.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
 
+bool AdamOptions::IsValid(std::string* why) const {
+  return valid::That(why, beta1 >= 0 && beta1 < 1, "beta1", "a number in [0, 1), got " + valid::Shown(beta1)) &&
+         valid::That(why, beta2 >= 0 && beta2 < 1, "beta2", "a number in [0, 1), got " + valid::Shown(beta2)) &&
+         valid::InRange(why, "epsilon", epsilon, 0.0, 1.0);
+}
+
 Adam::Adam(Eigen::Index size, AdamOptions options)
-    : options_(options), m_(Eigen::VectorXd::Zero(size)), v_(Eigen::VectorXd::Zero(size)) {}
+    : options_(CheckValid(options, "Adam")), m_(Eigen::VectorXd::Zero(size)), v_(Eigen::VectorXd::Zero(size)) {}
 
 void Adam::Step(Eigen::VectorXd& params, const Eigen::VectorXd& grad, double learning_rate) {
   if (params.size() != m_.size() || grad.size() != m_.size())

@@ -2,11 +2,13 @@
 
 #include <cmath>
 
+#include "retractbench/common/validate.h"
+
 namespace rb {
 
 Discriminator::Discriminator(const GailOptions& options, int observation_size,
                              const std::vector<int>& branch_sizes, Rng& rng)
-    : options_(options), dist_(branch_sizes) {
+    : options_(CheckValid(options, "reward_signals.gail")), dist_(branch_sizes) {
   const int in = observation_size + (options.use_actions ? dist_.total() + 1 : 0);
   // TF tf.layers.dense without an initializer: Glorot uniform, zero bias.
   net_ = Mlp(MlpSpec(in, options.hidden_units, options.num_layers, 1, Activation::kSwish,

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "retractbench/common/error.h"
+#include "retractbench/common/validate.h"
 #include "retractbench/common/yaml_map.h"
 
 namespace rb {
@@ -48,7 +49,75 @@ std::string Choice(const YamlMap& y, const std::string& key, const std::string& 
   throw Error(y.Where(key) + ": expected one of " + list + ", got '" + v + "'");
 }
 
+using valid::InRange;
+using valid::That;
+
+bool NetworkFits(std::string* why, const std::string& field, int units, int layers) {
+  return That(why, static_cast<double>(units) * units * layers <= kMaxWeights, field,
+              "hidden_units^2 * num_layers at most 16777216, got " +
+                  std::to_string(static_cast<long long>(units) * units * layers));
+}
+
+// Field `field` of a nested section: its message prefixed with the section's key.
+bool Nested(std::string* why, const std::string& section, bool ok, const std::string& inner) {
+  if (!ok) *why = section + "." + inner;
+  return ok;
+}
+
 }  // namespace
+
+bool ExtrinsicOptions::IsValid(std::string* why) const {
+  return InRange(why, "strength", strength, 0.0, kMaxStrength) &&
+         InRange(why, "gamma", gamma, 0.0, 1.0);
+}
+
+bool GailOptions::IsValid(std::string* why) const {
+  return InRange(why, "strength", strength, 0.0, kMaxStrength) &&
+         InRange(why, "gamma", gamma, 0.0, 1.0) &&
+         InRange(why, "learning_rate", learning_rate, 0.0, 10.0) &&
+         InRange(why, "hidden_units", hidden_units, 1, kMaxUnits) &&
+         InRange(why, "num_layers", num_layers, 0, kMaxLayers) &&
+         NetworkFits(why, "hidden_units", hidden_units, num_layers) &&
+         InRange(why, "gradient_penalty", gradient_penalty, 0.0, kMaxCoefficient);
+}
+
+bool BehavioralCloningOptions::IsValid(std::string* why) const {
+  return InRange(why, "strength", strength, 0.0, kMaxStrength) &&
+         InRange<std::int64_t>(why, "steps", steps, 0, static_cast<std::int64_t>(kMaxSteps)) &&
+         InRange(why, "samples_per_update", samples_per_update, 0, kMaxBuffer) &&
+         InRange(why, "num_epoch", num_epoch, 1, 10000) &&
+         InRange(why, "batch_size", batch_size, 0, kMaxBuffer);
+}
+
+bool TrainOptions::IsValid(std::string* why) const {
+  std::string inner;
+  const auto max_steps_ = static_cast<std::int64_t>(kMaxSteps);
+  return InRange(why, "batch_size", batch_size, 1, kMaxBuffer) &&
+         InRange(why, "buffer_size", buffer_size, 1, kMaxBuffer) &&
+         That(why, batch_size <= buffer_size, "batch_size",
+              "at most buffer_size (" + std::to_string(buffer_size) + "), got " + std::to_string(batch_size)) &&
+         InRange(why, "learning_rate", learning_rate, 0.0, 10.0) &&
+         InRange(why, "beta", beta, 0.0, 10.0) && InRange(why, "epsilon", epsilon, 0.0, 10.0) &&
+         InRange(why, "lambd", lambd, 0.0, 1.0) && InRange(why, "num_epoch", num_epoch, 1, 10000) &&
+         InRange(why, "time_horizon", time_horizon, 1, kMaxBuffer) &&
+         InRange(why, "hidden_units", hidden_units, 1, kMaxUnits) &&
+         InRange(why, "num_layers", num_layers, 0, kMaxLayers) &&
+         NetworkFits(why, "hidden_units", hidden_units, num_layers) &&
+         InRange<std::int64_t>(why, "max_steps", max_steps, 1, max_steps_) &&
+         Nested(why, "reward_signals.extrinsic", extrinsic.IsValid(&inner), inner) &&
+         Nested(why, "reward_signals.gail", gail.IsValid(&inner), inner) &&
+         Nested(why, "behavioral_cloning", behavioral_cloning.IsValid(&inner), inner) &&
+         That(why, extrinsic.enabled || gail.enabled, "reward_signals",
+              "at least one of extrinsic, gail enabled") &&
+         That(why, activation == "swish" || activation == "tanh" || activation == "relu",
+              "activation", "one of swish, tanh, relu, got '" + activation + "'") &&
+         InRange(why, "max_grad_norm", max_grad_norm, 0.0, kMaxCoefficient) &&
+         InRange(why, "adam_epsilon", adam_epsilon, 0.0, 1.0) &&
+         InRange(why, "value_loss_coef", value_loss_coef, 0.0, kMaxCoefficient) &&
+         InRange<std::int64_t>(why, "checkpoint_interval", checkpoint_interval, 1, max_steps_) &&
+         InRange(why, "keep_checkpoints", keep_checkpoints, 1, 1000) &&
+         InRange<std::int64_t>(why, "abort_after_steps", abort_after_steps, 0, max_steps_);
+}
 
 TrainOptions ParseTrainOptions(const YamlMap& y) { return ParseTrainOptions(y, TrainOptions()); }
 
@@ -159,12 +228,25 @@ TrainOptions ParseTrainOptions(const YamlMap& y, const TrainOptions& defaults, S
   if (o.batch_size > o.buffer_size)
     throw Error(y.Where("batch_size") + ": must not exceed buffer_size (" +
                 std::to_string(o.buffer_size) + ")");
-  return o;
+  // Every key was checked above with its line; this catches what spans keys.
+  return CheckValid(o, y.source());
 }
 
 TrainOptions LoadTrainOptions(const std::filesystem::path& path, const TrainOptions& defaults) {
   return ParseTrainOptions(YamlMap::LoadFile(path), defaults);
 }
+
+namespace {
+
+// `text` as a double-quoted YAML scalar, escaped by yaml-cpp's emitter (quotes, backslashes,
+// control characters), so any path reads back as itself.
+std::string QuotedScalar(const std::string& text) {
+  YAML::Emitter e;
+  e << YAML::DoubleQuoted << text;
+  return e.c_str();
+}
+
+}  // namespace
 
 std::string TrainOptionsToYaml(const TrainOptions& o) {
   std::ostringstream s;
@@ -185,7 +267,7 @@ std::string TrainOptionsToYaml(const TrainOptions& o) {
       << "\n    gamma: " << o.extrinsic.gamma << "\n";
   if (o.gail.enabled)
     s << "  gail:\n    strength: " << o.gail.strength << "\n    gamma: " << o.gail.gamma
-      << "\n    demo_path: \"" << o.gail.demo_path << "\"\n    use_actions: "
+      << "\n    demo_path: " << QuotedScalar(o.gail.demo_path) << "\n    use_actions: "
       << (o.gail.use_actions ? "true" : "false") << "\n    learning_rate: " << o.gail.learning_rate
       << "\n    hidden_units: " << o.gail.hidden_units << "\n    num_layers: " << o.gail.num_layers
       << "\n    gradient_penalty: " << o.gail.gradient_penalty

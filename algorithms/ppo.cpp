@@ -10,6 +10,7 @@
 
 #include "retractbench/algorithms/checkpoint.h"
 #include "retractbench/common/error.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
 namespace {
@@ -84,7 +85,7 @@ void Trajectory::clear() {
 
 PpoTrainer::PpoTrainer(const TrainOptions& options, int observation_size,
                        std::vector<int> branch_sizes, const Demonstrations* demos)
-    : options_(options), obs_size_(observation_size), dist_(std::move(branch_sizes)),
+    : options_(CheckValid(options, "hyperparameters")), obs_size_(observation_size), dist_(std::move(branch_sizes)),
       demos_(demos), rng_(options.seed) {
   if (options_.extrinsic.enabled) {
     signals_.push_back({options_.extrinsic.strength, options_.extrinsic.gamma, true});

@@ -12,6 +12,7 @@ GridEvaluation EvaluateGrid(RetractionTask& task, TaskPolicy& policy, std::uint6
   GridEvaluation e;
   e.backend = task.tissue().name();
   e.policy = policy.name();
+  e.seed = seed;
   const std::vector<Eigen::Vector3d> starts = task.scene().evaluation_grid.Points();
   double exposure_sum = 0;
   int successes = 0, tears = 0;
@@ -35,13 +36,14 @@ nlohmann::json ToJson(const GridEvaluation& e) {
   return {{"backend", e.backend},      {"policy", e.policy},
           {"starts", e.per_start.size()}, {"success_rate", e.success_rate},
           {"ate", e.ate},              {"tear_rate", e.tear_rate},
-          {"per_start", per}};
+          {"sampling_seed", e.seed},   {"per_start", per}};
 }
 
 nlohmann::json WriteEvaluationFile(const std::filesystem::path& run_dir, const GridEvaluation& e,
                                    const std::filesystem::path& recorded_run_dir) {
   nlohmann::json j = ToJson(e);
   j["run_dir"] = (recorded_run_dir.empty() ? run_dir : recorded_run_dir).string();
+  j["written_by"] = "eval";
   WriteFileAtomic(run_dir / ("evaluation-" + e.backend + ".json"), j.dump(2) + "\n");
   return j;
 }

@@ -6,6 +6,7 @@
 #include "retractbench/common/error.h"
 #include "retractbench/common/json_file.h"
 #include "retractbench/common/names.h"
+#include "retractbench/runner/evaluation_seeds.h"
 #include "retractbench/suite/evaluation.h"
 #include "retractbench/suite/exposure.h"
 #include "retractbench/suite/external_policy.h"
@@ -21,7 +22,7 @@ namespace rb {
 void AddEvalCommand(CLI::App& app) {
   struct Options {
     std::string run, backend, grid, policy_cmd, out, name = "external";
-    bool json = false, greedy = false;
+    bool json = false, greedy = false, force = false;
     std::uint64_t seed = 0;
     double policy_timeout = 30;
     int episode_steps = 0;
@@ -37,6 +38,7 @@ void AddEvalCommand(CLI::App& app) {
   cmd->add_option("--grid", opt->grid, "NXxNY start grid (default: the scene's, 7x7)");
   cmd->add_option("--seed", opt->seed, "Seed of the action sampling (episode i: seed + i)")->capture_default_str();
   cmd->add_flag("--greedy", opt->greedy, "Most probable action instead of sampling (--run)");
+  cmd->add_flag("--force", opt->force, "--run: replace an evaluation file the suite wrote");
   cmd->add_option("--out", opt->out, "--policy-cmd: the run folder to write, e.g. runs/bullet-mine-seed0");
   cmd->add_option("--name", opt->name, "--policy-cmd: the policy's name in the report (lower-case letters, digits, _ and -)")
       ->capture_default_str();
@@ -98,13 +100,19 @@ void AddEvalCommand(CLI::App& app) {
     Scene scene = LoadScene(DefaultScenePath());
     ApplyManifestTaskOptions(manifest, manifest_path.string(), &scene);
     if (!opt->grid.empty()) SetEvaluationGrid(scene, opt->grid, "--grid");
+    // A suite's evaluation used the suite's seeds (EvaluationSeed) and settings; replacing it
+    // with this one would change the suite's report without a trace.
+    const std::filesystem::path out = run / ("evaluation-" + backend + ".json");
+    if (!opt->force && WrittenBySuite(out)) {
+      throw Error(out.string() + ": written by the suite (its sampling seeds, repetitions and "
+                  "settings); not replaced: pass --force to overwrite it, or evaluate a copy of the run folder");
+    }
     auto policy = MakePolicyFromOption(run.string(), opt->greedy);
     RetractionTask task(scene, MakeBackend(backend, scene));
     Renderer renderer(scene);
     task.set_exposure_function(RasterExposure(renderer));
     const GridEvaluation e = EvaluateGrid(task, *policy, opt->seed);
     const nlohmann::json j = WriteEvaluationFile(run, e);
-    const std::filesystem::path out = run / ("evaluation-" + backend + ".json");
     if (opt->json) {
       std::cout << j.dump() << "\n";
     } else {

@@ -4,10 +4,12 @@
 #include "commands/commands.h"
 #include "retractbench/algorithms/bench.h"
 #include "retractbench/algorithms/demonstrations.h"
+#include "retractbench/algorithms/policy.h"
 #include "retractbench/algorithms/train.h"
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/dir_lock.h"
 #include "retractbench/common/error.h"
+#include "retractbench/common/json_file.h"
 #include "retractbench/demos/demo_file.h"
 #include "retractbench/suite/manifest.h"
 #include "retractbench/suite/retraction_environment.h"
@@ -81,6 +83,22 @@ void AddTrainCommand(CLI::App& app) {
          opt->seed, static_cast<long long>(options.max_steps)});
     manifest["hyperparameters_file"] = preset.string();
     if (opt->task == "retraction") manifest["max_episode_steps"] = LoadScene(DefaultScenePath()).task.max_steps;
+    // Resuming from a checkpoint, the run started with the first session: its start_time stays
+    // and this session is added to "resumes" (start time, checkpoint, build).
+    const std::filesystem::path checkpoint = LatestCheckpoint(run_dir);
+    if (!checkpoint.empty() && std::filesystem::exists(run_dir / "manifest.json")) {
+      const nlohmann::json first = LoadJsonFile(run_dir / "manifest.json");
+      if (first.is_object() && first.contains("start_time")) {
+        nlohmann::json resumes = first.value("resumes", nlohmann::json::array());
+        if (!resumes.is_array()) throw Error((run_dir / "manifest.json").string() + ": key 'resumes': expected an array");
+        resumes.push_back({{"start_time", manifest["start_time"]},
+                           {"checkpoint", checkpoint.filename().string()},
+                           {"git_commit", manifest["git_commit"]},
+                           {"git_dirty", manifest["git_dirty"]}});
+        manifest["start_time"] = first["start_time"];
+        manifest["resumes"] = std::move(resumes);
+      }
+    }
     WriteFileAtomic(run_dir / "manifest.json", manifest.dump(2) + "\n");
     const TrainResult r = Train(options, *env, demos ? &*demos : nullptr, run_dir);
     manifest["end_time"] = UtcNow();

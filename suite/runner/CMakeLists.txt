@@ -2,6 +2,7 @@
 # because a job needs the demonstration reader (rb_demos), which itself builds on rb_suite.
 add_library(rb_runner
   job.cpp
+  evaluation_seeds.cpp
   progress.cpp
   local_executor.cpp
   slurm_executor.cpp

@@ -7,6 +7,7 @@
 #include "retractbench/common/error.h"
 #include "retractbench/common/json_file.h"
 #include "retractbench/demos/demo_file.h"
+#include "retractbench/runner/evaluation_seeds.h"
 #include "retractbench/suite/evaluation.h"
 #include "retractbench/suite/exposure.h"
 #include "retractbench/suite/frames.h"
@@ -76,8 +77,8 @@ JobOutcome RunJob(const SuiteConfig& suite, const SuiteJob& job,
 
   // Evaluation: one file per backend, so a killed job redoes only what is missing.
   Renderer renderer(scene);
-  // `grid_scene`'s evaluation_grid holds the starts; sampling seeds start at `seed_base`.
-  auto evaluate = [&](const Scene& grid_scene, const std::string& backend, std::uint64_t seed_base,
+  // `grid_scene`'s evaluation_grid holds the starts; sampling seeds: EvaluationSeed(.., `grid`, r).
+  auto evaluate = [&](const Scene& grid_scene, const std::string& backend, EvaluationGrid grid,
                       const std::filesystem::path& file) {
     if (std::filesystem::exists(file)) return;
     NetworkPolicy policy(Policy::Load(dir), suite.evaluation.greedy);
@@ -86,8 +87,7 @@ JobOutcome RunJob(const SuiteConfig& suite, const SuiteJob& job,
     nlohmann::json reps = nlohmann::json::array();
     GridEvaluation first;
     for (int r = 0; r < suite.evaluation.repetitions; ++r) {
-      // Sampling seeds differ per repetition and never coincide with training seeds' streams.
-      const GridEvaluation e = EvaluateGrid(task, policy, seed_base + 1000ULL * r);
+      const GridEvaluation e = EvaluateGrid(task, policy, EvaluationSeed(job.seed, grid, r));
       if (r == 0) first = e;
       if (r > 0) reps.push_back(ToJson(e));
     }
@@ -95,29 +95,30 @@ JobOutcome RunJob(const SuiteConfig& suite, const SuiteJob& job,
     j["train_backend"] = job.backend;
     j["algo"] = algo.algorithm;
     j["seed"] = job.seed;
+    j["written_by"] = "suite";  // `eval` refuses to replace it without --force
     if (algo.is_variant()) j["variant"] = algo.name;
     if (!reps.empty()) j["repetitions"] = reps;
     WriteFileAtomic(file, j.dump(2) + "\n");
   };
   // Validation first, on the training backend only: variants are chosen on it
-  // (docs/experiments.md). Its sampling seeds sit half-way between two training seeds' blocks.
+  // (docs/experiments.md).
   if (suite.evaluation.validation) {
     Scene validation = scene;
     validation.evaluation_grid = *scene.validation_grid;
-    evaluate(validation, job.backend, 1'000'003ULL * (job.seed + 1) + 500'000ULL,
+    evaluate(validation, job.backend, EvaluationGrid::kValidation,
              dir / ("validation-" + job.backend + ".json"));
   }
   const std::vector<std::string> on =
       suite.evaluation.all_backends ? suite.backends : std::vector<std::string>{job.backend};
   for (const std::string& backend : on) {
-    evaluate(scene, backend, 1'000'003ULL * (job.seed + 1), dir / ("evaluation-" + backend + ".json"));
+    evaluate(scene, backend, EvaluationGrid::kTest, dir / ("evaluation-" + backend + ".json"));
   }
   // The paper's Fig. 3 for this policy, from the start the paper's figure suggests.
   if (!std::filesystem::exists(dir / "frames" / "montage.png")) {
     NetworkPolicy policy(Policy::Load(dir), suite.evaluation.greedy);
     RetractionTask task(scene, MakeBackend(job.backend, scene));
     task.set_exposure_function(RasterExposure(renderer));
-    WriteEpisodeFrames(task, policy, {20e-3, 0, 50e-3}, 1'000'003ULL * (job.seed + 1) - 1, renderer,
+    WriteEpisodeFrames(task, policy, {20e-3, 0, 50e-3}, EvaluationSeed(job.seed, EvaluationGrid::kFrames), renderer,
                        dir / "frames");
   }
   // Where the policy moves the tip, gripper open and closed (docs/formats.md, `policy-field`):

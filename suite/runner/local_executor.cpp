@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <fcntl.h>
@@ -95,8 +96,11 @@ void RunLocal(const SuiteConfig& suite, const std::filesystem::path& runs_dir,
         !running.empty()) {
       last_report = now;
       std::cerr << "run: " << finished << "/" << total << " done\n";
-      for (const Worker& w : running) {
-        std::cerr << ProgressLine(suite, w.job, ReadProgress(runs_dir, w.job), w.start_step,
+      for (Worker& w : running) {
+        const JobProgress p = ReadProgress(runs_dir, w.job);
+        // Resuming, the job cuts its episodes back to the checkpoint: the rate counts from there.
+        w.start_step = std::min(w.start_step, p.step);
+        std::cerr << ProgressLine(suite, w.job, p, w.start_step,
                                   std::chrono::duration<double>(now - w.started).count())
                   << "\n";
       }

@@ -60,7 +60,10 @@ std::string ProgressLine(const SuiteConfig& suite, const SuiteJob& job, const Jo
     std::snprintf(buf, sizeof buf, "  %-28s done", job.name().c_str());
     return buf;
   }
-  const double rate = elapsed_s > 0 ? (t.step - start_step) / elapsed_s : 0;
+  // A resumed job first cuts episodes.csv back to its checkpoint, below the start_step read at
+  // launch: no rate (0, ETA unknown) until it is past start_step again.
+  const long long since = t.step - start_step;
+  const double rate = elapsed_s > 0 && since > 0 ? since / elapsed_s : 0;
   const double eta = rate > 0 ? (suite.steps - t.step) / rate : NAN;
   std::snprintf(buf, sizeof buf, "  %-28s %9lld/%lld steps  %7.0f steps/s  ETA %6.0f s  mean return %8.2f",
                 job.name().c_str(), t.step, suite.steps, rate, eta, t.mean_return);

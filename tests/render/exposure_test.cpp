@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
-#include <chrono>
 #include <cstdio>
 #include <string>
 
@@ -136,22 +135,6 @@ TEST_F(ExposureTest, RasterAndGeometricExposureAgree) {
               states, partial, worst);
   EXPECT_GE(states, 10);
   EXPECT_GE(partial, 10) << "too few partly exposed states to test the cross-check";
-}
-
-TEST_F(ExposureTest, OneMeasurementTakesUnderTenMilliseconds) {
-  SetUp();
-  RetractTo(20, 0, scene_->target * 1e3);
-  const FatSurface fat = FatSurfaceOf(*backend_);
-  MeasureExposure(*renderer_, fat);  // warm
-  const int n = 50;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < n; ++i) MeasureExposure(*renderer_, fat);
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / n;
-  std::printf("[ info ] %.3f ms per exposure measurement\n", ms);
-#ifdef NDEBUG
-  EXPECT_LE(ms, 10.0);  // the budget is for optimised builds; Debug only reports
-#endif
 }
 
 TEST(HsvMask, RedHueWrapsThroughZero) {

@@ -6,13 +6,16 @@
 // sqrt(v) is comparable to eps.)
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 
 namespace rb {
 
 struct AdamOptions {
-  double beta1 = 0.9;
-  double beta2 = 0.999;
-  double epsilon = 1e-8;  // TF default; CleanRL uses 1e-5
+  double beta1 = 0.9;     // decay of the first-moment average, [0, 1)
+  double beta2 = 0.999;   // decay of the second-moment average, [0, 1)
+  double epsilon = 1e-8;  // added to sqrt(v), [0, 1]; TF default, CleanRL uses 1e-5
+
+  bool IsValid(std::string* why) const;
 };
 
 class Adam {

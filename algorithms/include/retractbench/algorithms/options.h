@@ -15,35 +15,41 @@ struct ExtrinsicOptions {
                           // strength 0: it still has a value head and enters the mean advantage)
   double strength = 1.0;  // reward multiplier (the paper's GAIL runs: 0.2)
   double gamma = 0.99;    // discount of this signal's value head
+
+  bool IsValid(std::string* why) const;  // fields named as in the YAML (strength, gamma)
 };
 
 struct GailOptions {
   bool enabled = false;         // present in reward_signals
-  double strength = 1.0;        // the paper: 0.8
-  double gamma = 0.99;
+  double strength = 1.0;        // GAIL reward multiplier, [0, 1000] (the paper: 0.8)
+  double gamma = 0.99;          // discount of the GAIL value head, [0, 1]
   std::string demo_path;        // kept for the CLI; Train() takes Demonstrations in memory
   bool use_actions = false;     // discriminator input obs (+ one-hot actions + done)
-  double learning_rate = 3e-4;  // discriminator Adam
+  double learning_rate = 3e-4;  // discriminator Adam step size, [0, 10]
   // Not in ML-Agents (its discriminator learning rate is constant): linear decays it like the
   // policy's, from learning_rate to 1e-10 over max_steps, a weaker discriminator late in training.
   bool linear_schedule = false;  // learning_rate_schedule: constant (ML-Agents) | linear
-  int hidden_units = 128;       // TF discriminator: 2 x 128 Swish (gail/model.py h_size)
-  int num_layers = 2;
-  double gradient_penalty = 10.0;  // hard-coded in ML-Agents
+  int hidden_units = 128;       // TF discriminator: 2 x 128 Swish (gail/model.py h_size), [1, 2048]
+  int num_layers = 2;           // discriminator hidden layers, [0, 16]
+  double gradient_penalty = 10.0;  // WGAN-GP weight, hard-coded in ML-Agents, [0, 1e6]
   // TF / <= release_14: at a true terminal the GAIL stream still bootstraps with V_gail(s').
   // false = release_15+ (#4971): zero bootstrap at terminals like the extrinsic stream.
   bool bootstrap_terminal = true;
   // TF: the GAIL reward is 0 until the discriminator has been updated once (has_updated).
   bool gate_until_updated = true;
+
+  bool IsValid(std::string* why) const;
 };
 
 struct BehavioralCloningOptions {
-  bool enabled = false;
-  double strength = 1.0;        // BC lr = learning_rate * strength
-  std::int64_t steps = 0;       // anneal BC lr to 0 over this many steps; 0 = constant
-  int samples_per_update = 0;   // 0 = the whole demonstration set per epoch
-  int num_epoch = 3;
-  int batch_size = 0;           // 0 = the trainer's batch_size
+  bool enabled = false;         // the behavioral_cloning section is present
+  double strength = 1.0;        // BC lr = learning_rate * strength, [0, 1000]
+  std::int64_t steps = 0;       // anneal BC lr to 0 over this many [env steps]; 0 = constant
+  int samples_per_update = 0;   // [samples], 0 = the whole demonstration set per epoch
+  int num_epoch = 3;            // passes over the samples per update, [1, 10000]
+  int batch_size = 0;           // [samples], 0 = the trainer's batch_size
+
+  bool IsValid(std::string* why) const;
 };
 
 enum class AdvantageNormalization { kBuffer, kMinibatch, kNone };
@@ -53,15 +59,15 @@ struct TrainOptions {
   // --- ML-Agents hyperparameters ---
   int batch_size = 1024;         // PPO minibatch [experiences]
   int buffer_size = 10240;       // update when the buffer holds more than this
-  double learning_rate = 3e-4;
+  double learning_rate = 3e-4;   // Adam step size of actor and critic, [0, 10]
   bool linear_schedule = true;   // learning_rate_schedule: linear (to 1e-10) | constant
   double beta = 5e-3;            // entropy coefficient, decays to 1e-5
   double epsilon = 0.2;          // PPO clip (policy and value), decays to 0.1
   double lambd = 0.95;           // GAE lambda
-  int num_epoch = 3;
+  int num_epoch = 3;             // passes over the buffer per update, [1, 10000]
   int time_horizon = 64;         // trajectory chunk length before bootstrapping [steps]
-  int hidden_units = 128;
-  int num_layers = 2;
+  int hidden_units = 128;        // units per hidden layer of actor and critic, [1, 2048]
+  int num_layers = 2;            // hidden layers, [0, 16]; hidden_units^2 * num_layers <= 2^24
   bool normalize = false;        // running observation normalisation (+-5 clip)
   std::int64_t max_steps = 500000;  // [env steps]; also the end of the linear schedules
   ExtrinsicOptions extrinsic;
@@ -77,12 +83,16 @@ struct TrainOptions {
   double value_loss_coef = 0.5;         // ML-Agents 0.5; CleanRL 0.5 * 0.5 = 0.25
 
   // --- run control (not ML-Agents) ---
-  std::uint64_t seed = 0;
+  std::uint64_t seed = 0;                    // of the trainer's RNG (environment resets included)
   std::int64_t checkpoint_interval = 50000;  // [env steps]; taken at the next episode end
-  int keep_checkpoints = 3;
+  int keep_checkpoints = 3;                  // newest checkpoints kept on disk, [1, 1000]
   // Testing aid: stop abruptly (no final checkpoint, as if killed) after this many env steps
   // of the whole run. 0 = never.
   std::int64_t abort_after_steps = 0;
+
+  // The ranges of docs/formats.md "Hyperparameters" (those ParseTrainOptions checks per key)
+  // and batch_size <= buffer_size; fields named by their YAML keys.
+  bool IsValid(std::string* why) const;
 };
 
 // Reads a hyperparameter YAML (see data/hyperparameters/). Every key is checked; unknown keys

@@ -13,6 +13,7 @@ namespace rb {
 
 struct GridEvaluation {
   std::string backend, policy;
+  std::uint64_t seed = 0;                // sampling seed of the first start; start i used seed + i
   std::vector<EpisodeResult> per_start;  // in StartGrid::Points() order
   double success_rate = 0;
   double ate = 0;
@@ -24,9 +25,11 @@ GridEvaluation EvaluateGrid(RetractionTask& task, TaskPolicy& policy, std::uint6
 
 nlohmann::json ToJson(const GridEvaluation& e);
 
-// Writes ToJson(e) plus "run_dir" to RUN_DIR/evaluation-<backend>.json (atomically): the file
-// the report reads for every run, trained or external. `recorded_run_dir` (default: run_dir) is
-// the "run_dir" recorded, for a folder assembled under a temporary name. Returns the JSON written.
+// ToJson(e) has "sampling_seed": e.seed.
+// Writes ToJson(e) plus "run_dir" and "written_by": "eval" to RUN_DIR/evaluation-<backend>.json
+// (atomically): the file the report reads for every run, trained or external (the suite's jobs
+// write theirs with "written_by": "suite"). `recorded_run_dir` (default: run_dir) is the
+// "run_dir" recorded, for a folder assembled under a temporary name. Returns the JSON written.
 nlohmann::json WriteEvaluationFile(const std::filesystem::path& run_dir, const GridEvaluation& e,
                                    const std::filesystem::path& recorded_run_dir = {});
 
