@@ -11,8 +11,32 @@
 #include <memory>
 
 #include "retractbench/common/error.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
+
+bool CalibrationOptions::IsValid(std::string* why) const {
+  std::string inner;
+  if (!replay.IsValid(&inner)) {
+    *why = "replay." + inner;
+    return false;
+  }
+  return valid::That(why, relative_step > 0 && relative_step < 1, "relative_step",
+                     "a number in (0, 1), got " + valid::Shown(relative_step)) &&
+         valid::Positive(why, "huber_mm", huber_mm, 1000.0) &&
+         valid::InRange(why, "occlusion_mm", occlusion_mm, 0.0, 1000.0) &&
+         valid::InRange(why, "grid_levels", grid_levels, 0, 20) &&
+         valid::That(why, grid_spacing > 1 && grid_spacing <= 1000, "grid_spacing",
+                     "a factor in (1, 1000], got " + valid::Shown(grid_spacing)) &&
+         valid::That(why, search_min_step > 1 && search_min_step <= search_step && search_step <= 1000,
+                     "search_min_step", "1 < search_min_step <= search_step <= 1000, got " +
+                         valid::Shown(search_min_step) + " and " + valid::Shown(search_step)) &&
+         valid::InRange(why, "search_evaluations", search_evaluations, 0, 1'000'000) &&
+         valid::InRange(why, "max_iterations", max_iterations, 0, 1'000'000) &&
+         valid::Positive(why, "function_tolerance", function_tolerance, 1.0) &&
+         valid::That(why, fit_floor > 0 && fit_floor < 1, "fit_floor",
+                     "a number in (0, 1), got " + valid::Shown(fit_floor));
+}
 namespace {
 
 // The log-scaled coordinate of each fitted parameter: p = 1 + ln(value / lo), value in [lo, hi].
@@ -189,6 +213,7 @@ MarkerPositions SimulateProtocol(const std::string& backend, const Scene& scene,
 CalibrationReport Calibrate(const std::string& backend, const Scene& scene, const Parameters& start,
                             const PhantomMeasurements& m, const CalibrationOptions& options,
                             Parameters* fitted) {
+  CheckValid(options, "calibrate");
   const auto t0 = std::chrono::steady_clock::now();
   Scaling scaling;
   for (const ParameterSpec& s : start.specs())

@@ -4,8 +4,24 @@
 #include <cmath>
 
 #include "retractbench/common/error.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
+
+bool EquilibriumCheckOptions::IsValid(std::string* why) const {
+  std::string inner;
+  if (!phantom.IsValid(&inner)) {
+    *why = "phantom." + inner;
+    return false;
+  }
+  if (!replay.IsValid(&inner)) {
+    *why = "replay." + inner;
+    return false;
+  }
+  for (int g : grasps)
+    if (!valid::InRange(why, "grasps", g, 0, 1'000'000)) return false;
+  return valid::InRange(why, "occlusion_mm", occlusion_mm, 0.0, 1000.0);
+}
 namespace {
 
 // RMS distance (mm) between two marker sets over the markers not hidden by the grasp.
@@ -33,6 +49,7 @@ std::vector<Eigen::Vector3d> Markers(const ShellFem& fem, const std::vector<Eige
 std::vector<EquilibriumComparison> CompareEquilibria(const Scene& scene, const PhantomProtocol& protocol,
                                                      TissueBackend& backend,
                                                      const EquilibriumCheckOptions& options) {
+  CheckValid(options, "equilibria");
   std::vector<int> grasps = options.grasps;
   if (grasps.empty())
     for (size_t g = 0; g < protocol.grasp_points.size(); ++g) grasps.push_back(static_cast<int>(g));

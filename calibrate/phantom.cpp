@@ -7,8 +7,24 @@
 #include <sstream>
 
 #include "retractbench/common/error.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
+
+bool PhantomOptions::IsValid(std::string* why) const {
+  std::string inner;
+  if (!material.IsValid(&inner)) {
+    *why = "material." + inner;
+    return false;
+  }
+  if (!fem.IsValid(&inner)) {
+    *why = "fem." + inner;
+    return false;
+  }
+  return valid::Positive(why, "element_size", element_size, 0.1) &&
+         valid::Positive(why, "max_increment", max_increment, 0.1) &&
+         valid::InRange(why, "noise_sigma", noise_sigma, 0.0, 0.1);
+}
 
 PhantomProtocol DefaultPhantomProtocol(const Scene& scene) {
   PhantomProtocol p;
@@ -36,6 +52,7 @@ double CastHeight(const Scene& s, double x, double y) {
 }
 
 ShellFem MakePhantomFem(const Scene& scene, const PhantomOptions& options) {
+  CheckValid(options, "phantom");
   const FatFlap& f = scene.fat;
   if (f.attachment != Edge::kXMin) throw Error("phantom synthesize: only an x_min attachment is supported");
   const int nu = std::max(3, static_cast<int>(std::lround((f.x_max - f.x_min) / options.element_size)) + 1);
@@ -78,6 +95,7 @@ std::vector<Eigen::Vector3d> RunPhantomGrasp(ShellFem& fem, const std::vector<Ei
                                              const Scene& scene, const PhantomProtocol& protocol,
                                              const PhantomOptions& options, const Eigen::Vector2d& point,
                                              const std::function<void(int step)>& at_step) {
+  CheckValid(options, "phantom");
   fem.set_positions(rest);
   const Eigen::Vector3d direction = (scene.target - fem.Interpolate(point)).normalized();
   const std::vector<int> grasped = PhantomGraspNodes(fem, point, scene.task.capture_radius);

@@ -4,8 +4,13 @@
 #include <cmath>
 
 #include "retractbench/common/error.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
+
+bool ReplayOptions::IsValid(std::string* why) const {
+  return valid::InRange(why, "hold_steps", hold_steps, 0, 100000);
+}
 
 Eigen::Vector3d InterpolateLattice(const FlapLattice& L, const std::vector<Eigen::Vector3d>& x,
                                    const Eigen::Vector2d& material) {
@@ -23,9 +28,7 @@ MarkerPositions ReplayProtocol(TissueBackend& backend, const Scene& scene,
                                const PhantomMeasurements& protocol, const ReplayOptions& options,
                                std::vector<std::vector<Eigen::Vector3d>>* shapes) {
   CheckAgainstScene(protocol, scene);
-  if (options.hold_steps < 0 || options.hold_steps > 100000) {
-    throw Error("calibrate: hold steps " + std::to_string(options.hold_steps) + ": expected 0..100000");
-  }
+  CheckValid(options, "calibrate: replay");
   const FlapLattice& L = backend.lattice();
   MarkerPositions out;
   auto read = [&] {

@@ -8,8 +8,25 @@
 #include <limits>
 
 #include "retractbench/common/error.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
+
+bool ShellFemOptions::IsValid(std::string* why) const {
+  return valid::InRange(why, "gravity", gravity, 0.0, 1000.0) &&
+         valid::Positive(why, "contact_stiffness", contact_stiffness, 1e15) &&
+         valid::InRange(why, "max_iterations", max_iterations, 1, 1'000'000) &&
+         valid::Positive(why, "step_tolerance", step_tolerance, 1.0) &&
+         valid::Positive(why, "relative_force_tolerance", relative_force_tolerance, 1.0);
+}
+
+bool ShellMaterial::IsValid(std::string* why) const {
+  return valid::Positive(why, "youngs_modulus", youngs_modulus, 1e12) &&
+         valid::That(why, poisson_ratio >= 0 && poisson_ratio < 0.5, "poisson_ratio",
+                     "a number in [0, 0.5), got " + valid::Shown(poisson_ratio)) &&
+         valid::Positive(why, "density", density, 1e5) &&
+         valid::Positive(why, "thickness", thickness, 1.0);
+}
 namespace {
 
 template <typename T>
@@ -75,7 +92,8 @@ ShellFem::ShellFem(int nu, int nv, Eigen::Vector2d material_min, Eigen::Vector2d
                    std::vector<Eigen::Vector3d> reference, ShellMaterial material,
                    ShellFemOptions options)
     : nu_(nu), nv_(nv), min_(material_min), ref_(std::move(reference)), material_(material),
-      options_(options) {
+      options_(CheckValid(options, "shell FEM")) {
+  CheckValid(material_, "shell FEM: material");
   if (nu < 3 || nv < 3) throw Error("shell FEM: the grid needs at least 3 x 3 nodes");
   if (static_cast<int>(ref_.size()) != nu * nv) throw Error("shell FEM: reference size mismatch");
   hu_ = (material_max.x() - material_min.x()) / (nu - 1);

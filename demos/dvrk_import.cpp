@@ -10,8 +10,14 @@
 #include "retractbench/common/error.h"
 #include "retractbench/common/yaml_map.h"
 #include "retractbench/demos/psm_kinematics.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
+
+bool DvrkImportOptions::IsValid(std::string* why) const {
+  return valid::InRange(why, "step_s", step_s, 0.0, 10.0) &&
+         valid::InRange(why, "jaw_closed", jaw_closed, -6.3, 6.3);
+}
 namespace {
 
 std::string Mm(const Eigen::Vector3d& p) {
@@ -126,6 +132,7 @@ std::vector<Eigen::Vector3d> Resample(const DvrkRecording& rec, double dt) {
 }
 
 DvrkImportResult ImportDvrk(RetractionTask& task, const DvrkRecording& rec, const DvrkImportOptions& options) {
+  CheckValid(options, "dVRK import");
   DvrkImportResult r;
   r.samples = static_cast<int>(rec.time.size());
   r.duration_s = rec.time.back() - rec.time.front();

@@ -1,8 +1,17 @@
 #include "retractbench/demos/generate.h"
 
 #include "retractbench/common/error.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
+
+bool GenerateOptions::IsValid(std::string* why) const {
+  std::string inner;
+  const bool expert_ok = expert.IsValid(&inner);
+  if (!expert_ok) *why = "expert." + inner;
+  return valid::InRange(why, "count", count, 1, 1'000'000) &&
+         valid::InRange(why, "attempts", attempts, 1, 1'000'000) && expert_ok;
+}
 
 RecordedEpisode RecordEpisode(RetractionTask& task, TaskPolicy& policy, const Eigen::Vector3d& start,
                               std::uint64_t seed) {
@@ -21,8 +30,7 @@ RecordedEpisode RecordEpisode(RetractionTask& task, TaskPolicy& policy, const Ei
 
 DemoSet GenerateDemos(RetractionTask& task, const GenerateOptions& options,
                       const std::string& generator, GenerateReport* report) {
-  if (options.count < 1) throw Error("demos generate: --count must be at least 1");
-  if (options.attempts < 1) throw Error("demos generate: attempts must be at least 1");
+  CheckValid(options, "demos generate");
   const Scene& scene = task.scene();
   DemoSet demos;
   demos.metadata = {scene.name, "scripted-human-like", generator, task.tissue().name(),

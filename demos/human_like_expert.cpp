@@ -2,8 +2,33 @@
 
 #include <algorithm>
 #include <cmath>
+#include "retractbench/common/validate.h"
 
 namespace rb {
+
+HumanLikeExpert::HumanLikeExpert(HumanLikeExpertOptions options)
+    : options_(CheckValid(options, "human-like expert")) {}
+
+bool HumanLikeExpertOptions::IsValid(std::string* why) const {
+  using valid::InRange;
+  using valid::That;
+  return InRange(why, "grasp_radius", grasp_radius, 0.0, 0.1) &&
+         InRange(why, "hover_min", hover_min, 0.0, 0.1) &&
+         InRange(why, "hover_max", hover_max, hover_min, 0.1) &&
+         valid::Positive(why, "speed_min", speed_min, 0.1) &&
+         InRange(why, "speed_max", speed_max, speed_min, 0.1) &&
+         valid::Positive(why, "descent_speed_min", descent_speed_min, 0.1) &&
+         InRange(why, "descent_speed_max", descent_speed_max, descent_speed_min, 0.1) &&
+         InRange(why, "bend", bend, 0.0, 10.0) &&
+         InRange(why, "overshoot_min", overshoot_min, 0.0, 0.1) &&
+         InRange(why, "overshoot_max", overshoot_max, overshoot_min, 0.1) &&
+         InRange(why, "tremor", tremor, 0.0, 0.1) &&
+         InRange(why, "tremor_steps", tremor_steps, 1.0, 1e6) &&
+         InRange(why, "hesitation_rate", hesitation_rate, 0.0, 1.0) &&
+         InRange(why, "hesitation_min_steps", hesitation_min_steps, 0, 1'000'000) &&
+         InRange(why, "hesitation_max_steps", hesitation_max_steps, hesitation_min_steps, 1'000'000) &&
+         InRange(why, "fallback_after_steps", fallback_after_steps, 0, 1'000'000);
+}
 namespace {
 
 constexpr double kFadeLength = 5e-3;   // m: the wander fades in and out over this much path

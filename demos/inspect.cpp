@@ -11,8 +11,14 @@
 
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
+
+bool TopViewOptions::IsValid(std::string* why) const {
+  return valid::Positive(why, "pixels_per_mm", pixels_per_mm, 100.0) &&
+         valid::InRange(why, "margin_mm", margin_mm, 0.0, 1000.0);
+}
 namespace {
 
 constexpr double kCm = 100.0;  // state units per metre
@@ -76,6 +82,7 @@ nlohmann::json ToJson(const DemoStats& st) {
 
 void WriteTopViewPng(const DemoSet& demos, const Scene& scene, const std::filesystem::path& path,
                      const TopViewOptions& options) {
+  CheckValid(options, "top view");
   // Frame in mm: the kidney's outline plus a margin, which holds the flap, box and p_T too.
   const Eigen::Vector3d& kc = scene.kidney.centre;
   const Eigen::Vector3d& ka = scene.kidney.semi_axes;

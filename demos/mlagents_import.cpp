@@ -10,8 +10,14 @@
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
 #include "retractbench/demos/replay.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
+
+bool MlAgentsImportOptions::IsValid(std::string* why) const {
+  return valid::Positive(why, "observation_units_per_m", observation_units_per_m, 1e6) &&
+         valid::InRange(why, "q_tolerance", q_tolerance, 0.0, 1.0);
+}
 namespace {
 
 using demos_detail::WireReader;
@@ -186,6 +192,7 @@ std::vector<MlAgentsEpisode> MlAgentsEpisodes(const MlAgentsDemo& d, const std::
 
 DemoSet ImportMlAgents(RetractionTask& task, const MlAgentsDemo& demo, const std::string& source,
                        const MlAgentsImportOptions& options, MlAgentsImportReport* report) {
+  CheckValid(options, "demos import mlagents");
   const std::vector<MlAgentsEpisode> episodes = MlAgentsEpisodes(demo, source);
   const Scene& scene = task.scene();
   const double to_m = 1.0 / options.observation_units_per_m;

@@ -16,6 +16,7 @@ add_library(rb_render
   renderer.cpp
   exposure.cpp
   images.cpp
+  render_options.cpp
 )
 target_include_directories(rb_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # SYSTEM: OpenCV 4.6's headers trip C++20's -Wdeprecated-enum-enum-conversion; not our warnings.

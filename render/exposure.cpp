@@ -5,8 +5,13 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include "retractbench/common/validate.h"
 
 namespace rb {
+
+bool GeometricExposureOptions::IsValid(std::string* why) const {
+  return valid::InRange(why, "samples", samples, 1, 100'000'000);
+}
 
 cv::Mat TumourHsvMask(const cv::Mat& bgr, const ExposureSettings& settings) {
   cv::Mat hsv, mask;
@@ -103,6 +108,7 @@ double EllipsoidEntry(const Ellipsoid& e, const Eigen::Vector3d& o, const Eigen:
 
 GeometricExposure MeasureExposureGeometric(const Renderer& renderer, const FatSurface& fat,
                                            const GeometricExposureOptions& options) {
+  CheckValid(options, "geometric exposure");
   const Scene& scene = renderer.scene();
   const CameraModel& cam = renderer.camera();
   const Eigen::Vector3d& eye = cam.position();

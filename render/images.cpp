@@ -9,11 +9,22 @@
 
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
 
+bool AnnotationOptions::IsValid(std::string* why) const {
+  return valid::InRange(why, "scale", scale, 1, 16);
+}
+
+bool MontageOptions::IsValid(std::string* why) const {
+  return valid::InRange(why, "gap_px", gap_px, 0, 1000) &&
+         valid::InRange(why, "label_height_px", label_height_px, 0, 1000);
+}
+
 cv::Mat AnnotateExposure(const ExposureImages& images, const ExposureMeasurement& m,
                          const AnnotationOptions& options) {
+  CheckValid(options, "AnnotateExposure");
   if (images.colour.empty() || images.colour.type() != CV_8UC3) {
     throw Error("AnnotateExposure: expected an 8-bit BGR colour image");
   }
@@ -46,6 +57,7 @@ cv::Mat AnnotateExposure(const ExposureImages& images, const ExposureMeasurement
 
 cv::Mat Montage(const std::vector<cv::Mat>& frames, const std::vector<std::string>& labels,
                 const MontageOptions& options) {
+  CheckValid(options, "Montage");
   if (frames.empty()) throw Error("Montage: expected at least one frame");
   const int height = frames.front().rows;
   std::vector<cv::Mat> scaled;

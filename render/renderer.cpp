@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "retractbench/common/error.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
 
@@ -480,7 +481,7 @@ struct Renderer::Impl {
 };
 
 Renderer::Renderer(const Scene& scene, const RenderOptions& options)
-    : impl_(std::make_unique<Impl>(scene, options)) {
+    : impl_(std::make_unique<Impl>(scene, CheckValid(options, "render options"))) {
   impl_->Init();
 }
 Renderer::~Renderer() = default;

@@ -38,6 +38,8 @@ struct CalibrationOptions {
   // retried with the substeps it asks for; the fitted set keeps the smallest stable count.
   bool auto_substeps = true;
   ReplayOptions replay;
+
+  bool IsValid(std::string* why) const;
 };
 
 struct FittedParameter {

@@ -7,6 +7,7 @@
 // step. If the two FEM solutions differ, both are equilibria of the same reference, and the
 // distance between them bounds how closely any model can be asked to match that step
 // (docs/calibration.md, "Is the reference unique?").
+#include <string>
 #include <vector>
 
 #include "retractbench/backends/tissue.h"
@@ -20,6 +21,8 @@ struct EquilibriumCheckOptions {
   ReplayOptions replay;        // how the backend is driven, as in calibration
   double occlusion_mm = 6.0;   // markers this close to the grasp point are left out, mm
   std::vector<int> grasps;     // protocol grasp indices to check; empty: all
+
+  bool IsValid(std::string* why) const;
 };
 
 struct EquilibriumComparison {

@@ -31,6 +31,8 @@ struct PhantomOptions {
   double max_increment = 2.5e-3; // m, largest tip move per equilibrium solve
   double noise_sigma = 0.5e-3;   // m, Gaussian tracking noise per axis (0: exact)
   std::uint64_t seed = 1;
+
+  bool IsValid(std::string* why) const;
 };
 
 // The stress-free, cast-in-place shape: the flap's mid-surface half a thickness above kidney and

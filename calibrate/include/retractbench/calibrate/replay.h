@@ -4,6 +4,7 @@
 // not change with the parameters), move the tip in task-sized env steps to
 // each recorded displacement, hold it there for a fixed number of env steps, and read the markers
 // by bilinear interpolation of the node positions at their flat-sheet coordinates.
+#include <string>
 #include <vector>
 
 #include "retractbench/backends/tissue.h"
@@ -13,6 +14,8 @@ namespace rb {
 
 struct ReplayOptions {
   int hold_steps = 60;  // env steps held at each displacement before reading the markers
+
+  bool IsValid(std::string* why) const;
 };
 
 // Marker positions in the file's order: rest, then grasp by grasp, step by step, marker by marker.

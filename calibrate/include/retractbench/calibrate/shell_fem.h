@@ -17,6 +17,7 @@
 // method (exact membrane Hessians, projected element by element onto the PSD cone when the sum is
 // not positive definite; Gauss-Newton for contact, and for bending until it stalls)
 // with a sparse Cholesky solve and a backtracking line search.
+#include <string>
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <array>
@@ -33,6 +34,8 @@ struct ShellMaterial {
   double poisson_ratio = 0.4287;  // 1
   double density = 1070;         // kg/m^3
   double thickness = 3e-3;       // m
+
+  bool IsValid(std::string* why) const;
 };
 
 struct ShellFemOptions {
@@ -42,6 +45,8 @@ struct ShellFemOptions {
   double step_tolerance = 1e-10;       // m: converged when a full Newton step moves no node more
   // Or when no free DOF feels a net force above this fraction of the heaviest node's weight.
   double relative_force_tolerance = 1e-5;
+
+  bool IsValid(std::string* why) const;
 };
 
 struct ShellSolveReport {

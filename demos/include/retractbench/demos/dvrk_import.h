@@ -47,6 +47,8 @@ std::vector<Eigen::Vector3d> Resample(const DvrkRecording& recording, double dt)
 struct DvrkImportOptions {
   double step_s = 0;          // s of recording per task step; 0: the backend's step_duration()
   double jaw_closed = 0.1;    // rad: the recorded jaw counts as closed below this (reported only)
+
+  bool IsValid(std::string* why) const;
 };
 
 struct DvrkImportResult {

@@ -20,6 +20,8 @@ struct GenerateOptions {
   // then generation fails. The shipped set needs none.
   int attempts = 5;
   HumanLikeExpertOptions expert;
+
+  bool IsValid(std::string* why) const;
 };
 
 struct GenerateReport {

@@ -7,6 +7,7 @@
 // toward the hand when it is more than half a step away). Every plan ends at a point the task
 // accepts, and after `fallback_after_steps` the policy acts like rb::ExpertPolicy, so every
 // episode succeeds. Deterministic for a seed on every platform.
+#include <string>
 #include <Eigen/Core>
 #include <vector>
 
@@ -29,14 +30,17 @@ struct HumanLikeExpertOptions {
   double tremor = 0.4e-3;            // m: standard deviation of the hand's slow wander per axis
   double tremor_steps = 25;          // steps: correlation time of the wander
   double hesitation_rate = 1.0 / 150;  // chance per moving step to pause
-  int hesitation_min_steps = 5;
-  int hesitation_max_steps = 30;
+  int hesitation_min_steps = 5;      // steps: shortest pause
+  int hesitation_max_steps = 30;     // steps: longest pause (>= hesitation_min_steps)
   int fallback_after_steps = 1800;   // then act like ExpertPolicy (the limit is 2500)
+
+  bool IsValid(std::string* why) const;
 };
 
 class HumanLikeExpert final : public TaskPolicy {
  public:
-  explicit HumanLikeExpert(HumanLikeExpertOptions options = {}) : options_(options) {}
+  // Throws rb::Error naming the field if !options.IsValid().
+  explicit HumanLikeExpert(HumanLikeExpertOptions options = {});
   std::string name() const override { return "human-like-expert"; }
   // Plans the approach from task.tip(); call after RetractionTask::Reset.
   void Reset(const RetractionTask& task, std::uint64_t seed) override;

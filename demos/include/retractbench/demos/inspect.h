@@ -1,6 +1,7 @@
 #pragma once
 // Summary statistics of a demonstration set (`demos inspect --json`) and a top-view picture of
 // its paths over the fat outline.
+#include <string>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -29,6 +30,8 @@ nlohmann::json ToJson(const DemoStats& stats);
 struct TopViewOptions {
   double pixels_per_mm = 5;    // image scale
   double margin_mm = 5;        // around the kidney's outline
+
+  bool IsValid(std::string* why) const;
 };
 
 // Paths (one colour per episode), grasp points, the fat flap with its attachment edge, the

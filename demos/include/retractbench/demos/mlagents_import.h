@@ -62,6 +62,8 @@ std::vector<MlAgentsEpisode> MlAgentsEpisodes(const MlAgentsDemo& demo, const st
 struct MlAgentsImportOptions {
   double observation_units_per_m = 100;  // the observation's length unit (100: cm, as ours)
   double q_tolerance = 0.5e-3;           // m: recorded q may differ this much from the scene's
+
+  bool IsValid(std::string* why) const;
 };
 
 struct MlAgentsImportReport {

@@ -4,6 +4,7 @@
 // mask finds in the camera image, divided by the tumour pixels the same mask finds in the same
 // view with the fat removed. And a geometric cross-check that needs no pixels: rays from the
 // camera to samples on the tumour surface, occluded by the kidney and by the fat triangles.
+#include <string>
 #include <opencv2/core.hpp>
 
 #include <Eigen/Core>
@@ -39,6 +40,8 @@ ExposureMeasurement MeasureExposure(Renderer& renderer, const FatSurface& fat,
 
 struct GeometricExposureOptions {
   int samples = 20000;  // Fibonacci samples on the tumour sphere
+
+  bool IsValid(std::string* why) const;
 };
 
 struct GeometricExposure {

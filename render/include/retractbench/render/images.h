@@ -17,6 +17,8 @@ struct AnnotationOptions {
   cv::Scalar mask_bgr{255, 0, 255};      // outline of the visible tumour mask
   int scale = 2;                         // the output is upscaled (nearest) so 1-px lines stay thin
   bool label = true;                     // "TE 83% (1234/1487 px)" in the top-left corner
+
+  bool IsValid(std::string* why) const;
 };
 
 // The camera image with the measurement drawn over it; CV_8UC3, `scale` times the input size.
@@ -28,6 +30,8 @@ struct MontageOptions {
   int label_height_px = 24;  // strip above each frame
   cv::Scalar background_bgr{255, 255, 255};
   cv::Scalar text_bgr{0, 0, 0};
+
+  bool IsValid(std::string* why) const;
 };
 
 // Frames side by side (each resized to the first frame's height, aspect kept), each with its

@@ -10,6 +10,7 @@
 // A Renderer owns one OSMesa context (~30 ms to create and to JIT the shaders), so create it
 // once and keep it; every Render() makes that context current, so several Renderers may coexist
 // in one thread. A Renderer is not thread-safe: use it from one thread at a time.
+#include <string>
 #include <opencv2/core.hpp>
 
 #include <Eigen/Core>
@@ -83,6 +84,8 @@ struct RenderOptions {
   int kidney_slices = 96, kidney_stacks = 48;
   int tumour_slices = 64, tumour_stacks = 32;   // also the tool's
   double tool_radius = 2e-3;  // m, the tip sphere; the shaft above it is drawn too
+
+  bool IsValid(std::string* why) const;  // render_options.cpp
 };
 
 // Extra content of one frame.
