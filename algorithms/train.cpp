@@ -16,8 +16,16 @@
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/cpu_time.h"
 #include "retractbench/common/error.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
+
+bool WarmStart::IsValid(std::string* why) const {
+  return valid::InRange(why, "epochs", epochs, 1, 1'000'000) &&
+         valid::InRange(why, "batch_size", batch_size, 1, 1'000'000) &&
+         valid::That(why, learning_rate > 0 && learning_rate <= 10, "learning_rate",
+                     "a number in (0, 10], got " + valid::Shown(learning_rate));
+}
 namespace {
 
 namespace fs = std::filesystem;
@@ -156,6 +164,8 @@ fs::path PresetPath(const fs::path& data_dir, const std::string& task, const std
 
 TrainResult Train(const TrainOptions& options, Environment& env, const Demonstrations* demos,
                   const fs::path& run_dir, const WarmStart& warm_start) {
+  CheckValid(options, "hyperparameters");
+  CheckValid(warm_start, "warm start");
   const int obs_size = env.observation_size();
   PpoTrainer trainer(options, obs_size, env.branch_sizes(), demos);
   fs::create_directories(run_dir / "checkpoints");

@@ -27,8 +27,8 @@ Eigen::Vector3d InterpolateLattice(const FlapLattice& L, const std::vector<Eigen
 MarkerPositions ReplayProtocol(TissueBackend& backend, const Scene& scene,
                                const PhantomMeasurements& protocol, const ReplayOptions& options,
                                std::vector<std::vector<Eigen::Vector3d>>* shapes) {
-  CheckAgainstScene(protocol, scene);
   CheckValid(options, "calibrate: replay");
+  CheckAgainstScene(protocol, scene);
   const FlapLattice& L = backend.lattice();
   MarkerPositions out;
   auto read = [&] {

@@ -5,8 +5,15 @@
 
 #include "retractbench/common/error.h"
 #include "splitmix64.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
+
+bool BootstrapOptions::IsValid(std::string* why) const {
+  return valid::InRange(why, "resamples", resamples, 1, 100'000'000) &&
+         valid::That(why, confidence > 0 && confidence < 1, "confidence",
+                     "a number in (0, 1), got " + valid::Shown(confidence));
+}
 namespace {
 
 // Type-7 quantile (linear interpolation between order statistics) of sorted values.
@@ -19,10 +26,7 @@ double Quantile(const std::vector<double>& sorted, double q) {
 
 void Check(const std::vector<std::vector<double>>& groups, const BootstrapOptions& options) {
   if (groups.empty()) throw Error("bootstrap: no groups");
-  if (options.resamples < 1) throw Error("bootstrap: resamples must be >= 1");
-  if (!(options.confidence > 0 && options.confidence < 1)) {
-    throw Error("bootstrap: confidence must be in (0, 1)");
-  }
+  CheckValid(options, "bootstrap");
   for (const auto& g : groups) {
     if (g.empty()) throw Error("bootstrap: empty group");
   }

@@ -12,8 +12,24 @@
 #include "retractbench/reports/csv.h"
 #include "retractbench/reports/runs.h"
 #include "splitmix64.h"
+#include "retractbench/common/validate.h"
+#include "retractbench/common/names.h"
 
 namespace rb {
+
+bool FakeRunsOptions::IsValid(std::string* why) const {
+  using valid::That;
+  for (const std::string& b : backends)
+    if (!That(why, IsValidName(b), "backends", "names of [a-z0-9_-], got \"" + ShownText(b) + "\"")) return false;
+  for (const std::string& a : algos)
+    if (!That(why, IsValidName(a), "algos", "names of [a-z0-9_-], got \"" + ShownText(a) + "\"")) return false;
+  return That(why, !backends.empty(), "backends", "at least one") &&
+         That(why, !algos.empty(), "algos", "at least one") &&
+         valid::InRange(why, "seeds", seeds, 1, 1000) &&
+         valid::InRange<std::int64_t>(why, "episode_length", episode_length, 1, 1'000'000) &&
+         valid::InRange<std::int64_t>(why, "steps", steps, episode_length, 1'000'000'000'000) &&
+         valid::InRange(why, "gail_extrinsic_strength", gail_extrinsic_strength, 1e-9, 1e9);
+}
 namespace fs = std::filesystem;
 using nlohmann::json;
 namespace {
@@ -241,9 +257,7 @@ void WriteRun(const fs::path& dir, const std::string& backend, size_t backend_in
 }  // namespace
 
 void WriteFakeRuns(const fs::path& runs_dir, const FakeRunsOptions& o) {
-  if (o.steps < o.episode_length || o.episode_length < 1 || o.seeds < 1) {
-    throw Error("fake runs: need steps >= episode_length >= 1 and seeds >= 1");
-  }
+  CheckValid(o, "fake runs");
   for (size_t b = 0; b < o.backends.size(); ++b) {
     for (const std::string& algo : o.algos) {
       for (int s = 1; s <= o.seeds; ++s) {

@@ -11,10 +11,20 @@
 
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
+#include "retractbench/common/validate.h"
 
 extern char** environ;
 
 namespace rb {
+
+bool GnuplotOptions::IsValid(std::string* why) const {
+  return valid::That(why, !executable.empty(), "executable", "a program name or path") &&
+         valid::InRange(why, "width_px", width_px, 16, 16384) &&
+         valid::InRange(why, "height_px", height_px, 16, 16384) &&
+         valid::InRange(why, "width_in", width_in, 0.5, 100.0) &&
+         valid::InRange(why, "height_in", height_in, 0.5, 100.0) &&
+         valid::That(why, !font.empty(), "font", "a font name (quoted into the script by GnuplotQuote)");
+}
 namespace fs = std::filesystem;
 
 std::string GnuplotQuote(const std::string& text) {
@@ -59,6 +69,7 @@ void CheckFileName(const std::string& name, const std::string& what) {
 }  // namespace
 
 std::string GnuplotScript(const Figure& f, const GnuplotOptions& o) {
+  CheckValid(o, "gnuplot");
   const int w = static_cast<int>(o.width_px * f.width_scale + 0.5);
   const int h = static_cast<int>(o.height_px * f.height_scale + 0.5);
   CheckFileName(f.name, "figure name");

@@ -5,8 +5,13 @@
 #include <limits>
 
 #include "retractbench/common/error.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
+
+bool CurveOptions::IsValid(std::string* why) const {
+  return valid::InRange(why, "bins", bins, 1, 100'000);
+}
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }
@@ -14,7 +19,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 std::vector<double> BinSeed(const std::vector<std::pair<std::int64_t, double>>& points,
                             std::int64_t total_steps, const CurveOptions& options,
                             std::int64_t covered_steps) {
-  if (options.bins < 1) throw Error("learning curves: bins must be >= 1");
+  CheckValid(options, "learning curves");
   if (total_steps < 1) throw Error("learning curves: total steps must be >= 1");
   const int bins = options.bins;
   std::vector<double> sum(bins, 0.0);
@@ -43,6 +48,7 @@ std::vector<double> BinSeed(const std::vector<std::pair<std::int64_t, double>>& 
 
 Curve AggregateSeeds(const std::vector<std::vector<double>>& per_seed, std::int64_t total_steps,
                      const CurveOptions& options) {
+  CheckValid(options, "learning curves");
   Curve c;
   c.seeds = static_cast<int>(per_seed.size());
   const int bins = options.bins;

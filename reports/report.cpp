@@ -14,8 +14,35 @@
 #include "retractbench/reports/runs.h"
 #include "retractbench/reports/tables.h"
 #include "report_tables.h"
+#include "retractbench/common/validate.h"
+#include "retractbench/common/names.h"
 
 namespace rb {
+
+bool ReportOptions::IsValid(std::string* why) const {
+  std::string inner;
+  auto nested = [&](const char* section, bool ok) {
+    if (!ok) *why = section + ("." + inner);
+    return ok;
+  };
+  if (!nested("curves", curves.IsValid(&inner)) || !nested("bootstrap", bootstrap.IsValid(&inner)) ||
+      !nested("gnuplot", gnuplot.IsValid(&inner))) {
+    return false;
+  }
+  for (double level : reward_levels)
+    if (!valid::InRange(why, "reward_levels", level, -1.0, 1.0)) return false;
+  for (const auto& [algo, ate] : paper_ate)
+    if (!valid::InRange(why, "paper_ate." + algo + ".simulation", ate.simulation, 0.0, 1.0) ||
+        !valid::InRange(why, "paper_ate." + algo + ".real", ate.real, 0.0, 1.0))
+      return false;
+  return valid::That(why, (grid_nx == 0) == (grid_ny == 0), "grid_nx",
+                     "grid_nx and grid_ny both 0 (the scene's) or both set, got " +
+                         std::to_string(grid_nx) + " x " + std::to_string(grid_ny)) &&
+         valid::InRange(why, "grid_nx", grid_nx, 0, 100) && valid::InRange(why, "grid_ny", grid_ny, 0, 100) &&
+         valid::InRange<std::int64_t>(why, "max_episode_steps", max_episode_steps, 0, 1'000'000'000'000) &&
+         valid::That(why, IsValidName(baseline_algo), "baseline_algo", "an algorithm's name") &&
+         valid::InRange(why, "separation_margin", separation_margin, 0.0, 1.0);
+}
 namespace fs = std::filesystem;
 namespace {
 
@@ -23,6 +50,7 @@ std::string Paragraph(const std::string& text) { return "<p>" + HtmlEscape(text)
 
 
 Context LoadContext(const fs::path& runs_dir, const ReportOptions& options) {
+  CheckValid(options, "report");
   Context c{options, LoadSceneOutline(options.scene), {}, {}, 0, {}, {}};
   if (options.grid_nx > 0 && options.grid_ny > 0) {  // a suite's own grid over the same area
     c.outline.nx = options.grid_nx;

@@ -6,8 +6,14 @@
 #include "retractbench/common/error.h"
 #include "retractbench/suite/policies.h"
 #include "retractbench/suite/retraction_task.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
+
+bool EnvBenchmarkOptions::IsValid(std::string* why) const {
+  return valid::InRange(why, "free_steps", free_steps, 1, 1'000'000'000) &&
+         valid::InRange(why, "grasped_steps", grasped_steps, 1, 1'000'000'000);
+}
 namespace {
 
 double Seconds(std::chrono::steady_clock::time_point since) {
@@ -18,6 +24,7 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 
 EnvBenchmark BenchmarkEnv(const Scene& scene, const std::string& backend, const Parameters& params,
                           const EnvBenchmarkOptions& options) {
+  CheckValid(options, "bench env");
   EnvBenchmark b;
   b.backend = backend;
   auto t0 = std::chrono::steady_clock::now();

@@ -7,8 +7,13 @@
 #include "retractbench/common/error.h"
 #include "retractbench/suite/benchmark.h"
 #include "retractbench/suite/exposure.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
+
+bool CompareOptions::IsValid(std::string* why) const {
+  return valid::InRange(why, "benchmark_grasped_steps", benchmark_grasped_steps, 1, 1'000'000'000);
+}
 namespace {
 
 using Trajectory = std::vector<std::vector<Eigen::Vector3d>>;  // node positions per step
@@ -57,6 +62,7 @@ std::vector<std::pair<std::string, Eigen::Vector3d>> ComparisonCases() {
 std::vector<BackendComparison> CompareBackends(const Scene& scene,
                                                const std::vector<std::string>& backends,
                                                const CompareOptions& options) {
+  CheckValid(options, "compare-backends");
   if (backends.empty()) throw Error("compare-backends: no backends");
   Renderer renderer(scene);
   std::vector<BackendComparison> out;

@@ -1,8 +1,15 @@
 #include "retractbench/suite/policies.h"
 
 #include "retractbench/common/error.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
+
+bool ExpertOptions::IsValid(std::string* why) const {
+  return valid::InRange(why, "hover_clearance", hover_clearance, 0.0, 0.1);
+}
+
+ExpertPolicy::ExpertPolicy(ExpertOptions options) : options_(CheckValid(options, "expert")) {}
 
 TaskAction TowardAction(const Eigen::Vector3d& from, const Eigen::Vector3d& goal, double step) {
   TaskAction a{0, 0, 0};

@@ -7,8 +7,18 @@
 #include "retractbench/common/error.h"
 #include "retractbench/suite/retraction_environment.h"
 #include "retractbench/suite/retraction_task.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
+
+bool PolicyFieldOptions::IsValid(std::string* why) const {
+  using valid::InRange;
+  const bool sized = std::floor((x_max - x_min) / spacing + 1) * std::floor((z_max - z_min) / spacing + 1) <= 1e6;
+  return InRange(why, "y", y, -1.0, 1.0) && InRange(why, "x_min", x_min, -1.0, 1.0) &&
+         InRange(why, "x_max", x_max, x_min, 1.0) && InRange(why, "z_min", z_min, -1.0, 1.0) &&
+         InRange(why, "z_max", z_max, z_min, 1.0) && valid::Positive(why, "spacing", spacing, 1.0) &&
+         valid::That(why, sized, "spacing", "at most 10^6 grid points, got spacing " + valid::Shown(spacing));
+}
 
 std::vector<PolicyFieldPoint> ComputePolicyField(const Policy& policy, const Scene& scene,
                                                  const PolicyFieldOptions& o) {
@@ -18,9 +28,7 @@ std::vector<PolicyFieldPoint> ComputePolicyField(const Policy& policy, const Sce
                 "actions), got " + std::to_string(policy.observation_size()) + " observations and " +
                 std::to_string(policy.branch_sizes().size()) + " branches");
   }
-  if (!(o.spacing > 0) || !(o.x_max >= o.x_min) || !(o.z_max >= o.z_min)) {
-    throw Error("policy field: expected spacing > 0 and non-empty x and z ranges");
-  }
+  CheckValid(o, "policy field");
   const int nx = static_cast<int>(std::floor((o.x_max - o.x_min) / o.spacing + 1e-9)) + 1;
   const int nz = static_cast<int>(std::floor((o.z_max - o.z_min) / o.spacing + 1e-9)) + 1;
   if (static_cast<long>(nx) * nz > 1000000) throw Error("policy field: more than 10^6 grid points");

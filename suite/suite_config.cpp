@@ -10,6 +10,7 @@
 #include "retractbench/common/error.h"
 #include "retractbench/common/names.h"
 #include "retractbench/common/yaml_map.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
 namespace {
@@ -107,6 +108,69 @@ void ParseVariants(const YamlMap& vars, SuiteConfig* s) {
 }
 
 }  // namespace
+
+bool SuiteTaskOptions::IsValid(std::string* why) const {
+  const double scale = observation_scale.value_or(1);
+  return valid::That(why, scale == 1 || scale == 100 || scale == 1000, "observation_units",
+                     "1, 100 or 1000 units per m (m, cm, mm), got " + valid::Shown(scale)) &&
+         valid::InRange(why, "step_mm", step.value_or(1e-3) * 1e3, 0.01, 10.0) &&
+         valid::InRange(why, "slip_strain", slip_strain.value_or(1.0), 0.01, 50.0);
+}
+
+bool SuiteEvaluation::IsValid(std::string* why) const {
+  return valid::InRange(why, "grid", nx, 1, 100) && valid::InRange(why, "grid", ny, 1, 100) &&
+         valid::InRange(why, "repetitions", repetitions, 1, 100);
+}
+
+bool SuiteConfig::IsValid(std::string* why) const {
+  using valid::That;
+  std::string inner;
+  if (!That(why, IsValidName(name), "name", "a name of [a-z0-9_-], got \"" + ShownText(name) + "\"") ||
+      !valid::InRange(why, "steps", steps, 1000LL, 1'000'000'000LL) ||
+      !valid::InRange(why, "episode_steps", episode_steps, 0, 1'000'000) ||
+      !That(why, !backends.empty(), "backends", "at least one backend") ||
+      !That(why, !seeds.empty(), "seeds", "at least one seed") ||
+      !That(why, !algorithms.empty(), "algorithms", "ppo and/or gail")) {
+    return false;
+  }
+  const std::vector<std::string> known = BackendNames();
+  for (const std::string& b : backends) {
+    if (!That(why, std::find(known.begin(), known.end(), b) != known.end(), "backends",
+              "registered backends, got '" + b + "'") ||
+        !That(why, std::count(backends.begin(), backends.end(), b) == 1, "backends",
+              "distinct backends, '" + b + "' is listed twice")) {
+      return false;
+    }
+  }
+  for (std::uint64_t seed : seeds) {
+    if (!That(why, seed <= 1'000'000'000ULL, "seeds", "seeds of at most 1e9, got " + std::to_string(seed)) ||
+        !That(why, std::count(seeds.begin(), seeds.end(), seed) == 1, "seeds",
+              "distinct seeds, " + std::to_string(seed) + " is listed twice")) {
+      return false;
+    }
+  }
+  if (!evaluation.IsValid(&inner)) {
+    *why = "evaluation." + inner;
+    return false;
+  }
+  for (const SuiteAlgorithm& a : algorithms) {
+    const std::string where = (a.is_variant() ? "variants." : "algorithms.") + a.name;
+    if (!That(why, IsValidName(a.name), where, "a name of [a-z0-9_-]") ||
+        !That(why, a.algorithm == "ppo" || a.algorithm == "gail", where + ".algorithm",
+              "ppo or gail, got '" + a.algorithm + "'")) {
+      return false;
+    }
+    if (!a.options.IsValid(&inner)) {
+      *why = where + "." + inner;
+      return false;
+    }
+    if (!a.task.IsValid(&inner)) {
+      *why = where + ".task." + inner;
+      return false;
+    }
+  }
+  return true;
+}
 
 void SuiteTaskOptions::ApplyTo(Scene* scene) const {
   if (observation_scale) scene->task.observation_scale = *observation_scale;
@@ -206,6 +270,7 @@ SuiteConfig LoadSuite(const std::filesystem::path& path) {
     ev->RejectUnknownKeys();
   }
   root.RejectUnknownKeys();
+  CheckValid(s, path.string());  // every key was checked above with its line; this is the rest
   // Validate the scene (and each variant's) now, not in the middle of a run.
   const Scene scene = s.LoadSuiteScene();
   for (const SuiteAlgorithm& a : s.algorithms) {

@@ -8,8 +8,29 @@
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
 #include "retractbench/suite/manifest.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
+
+bool WarmStartDemoOptions::IsValid(std::string* why) const {
+  return valid::InRange(why, "episodes", episodes, 1, 1'000'000) &&
+         valid::InRange(why, "hold_steps", hold_steps, 1, 1'000'000) &&
+         valid::InRange(why, "action_noise", action_noise, 0.0, 1.0);
+}
+
+bool TrainBenchmarkOptions::IsValid(std::string* why) const {
+  std::string inner;
+  if (!warm_start_demos.IsValid(&inner)) {
+    *why = "warm_start_demos." + inner;
+    return false;
+  }
+  if (!clone.IsValid(&inner)) {
+    *why = "clone." + inner;
+    return false;
+  }
+  return valid::That(why, algo == "ppo" || algo == "gail", "algo", "ppo or gail, got '" + algo + "'") &&
+         valid::InRange<std::int64_t>(why, "steps", steps, 1, 1'000'000'000'000);
+}
 namespace {
 
 constexpr int kGraspWithin = 100;  // steps: the regime's definition (a policy past the approach)
@@ -80,10 +101,7 @@ TaskAction ParkingExpert::Act(const RetractionTask& task) {
 
 Demonstrations WarmStartDemonstrations(RetractionEnvironment& env,
                                        const WarmStartDemoOptions& options, Rng& rng) {
-  if (options.episodes < 1 || options.hold_steps < 1 || !(options.action_noise >= 0) ||
-      options.action_noise > 1) {
-    throw Error("warm start: expected episodes >= 1, hold_steps >= 1, action_noise in [0, 1]");
-  }
+  CheckValid(options, "warm start");
   ParkingExpert expert;
   Demonstrations d;
   d.observation_size = env.observation_size();
@@ -112,7 +130,7 @@ Demonstrations WarmStartDemonstrations(RetractionEnvironment& env,
 
 TrainBenchmark BenchmarkTrain(const Scene& scene, const std::string& backend,
                               const TrainBenchmarkOptions& options) {
-  if (options.steps < 1) throw Error("bench train: expected steps >= 1");
+  CheckValid(options, "bench train");
   if (!options.run_dir.empty() && std::filesystem::exists(options.run_dir / "checkpoints")) {
     throw Error("bench train: " + options.run_dir.string() +
                 " already holds a run; expected a new or empty folder");

@@ -14,6 +14,7 @@
 #include "retractbench/suite/manifest.h"
 #include "retractbench/suite/policy_field.h"
 #include "retractbench/suite/retraction_environment.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
 
@@ -27,6 +28,7 @@ bool JobDone(const std::filesystem::path& runs_dir, const SuiteJob& job) {
 
 JobOutcome RunJob(const SuiteConfig& suite, const SuiteJob& job,
                   const std::filesystem::path& runs_dir) {
+  CheckValid(suite, suite.source.string());
   JobOutcome out;
   if (JobDone(runs_dir, job)) {
     out.skipped = true;

@@ -13,10 +13,19 @@
 #include "retractbench/common/error.h"
 #include "retractbench/runner/executor.h"
 #include "retractbench/runner/job.h"
+#include "retractbench/common/validate.h"
 
 extern char** environ;
 
 namespace rb {
+
+bool ExecutorOptions::IsValid(std::string* why) const {
+  return valid::InRange(why, "jobs", jobs, 0, 1024) &&
+         valid::That(why, progress_interval_s > 0 && progress_interval_s <= 86400, "progress_interval_s",
+                     "seconds in (0, 86400], got " + valid::Shown(progress_interval_s)) &&
+         valid::That(why, executable.empty() || std::filesystem::is_regular_file(executable), "executable",
+                     "empty (this binary) or an existing file, got " + executable.string());
+}
 namespace {
 
 // A `retractbench job` child process; its output goes to the job's job.log.
@@ -48,6 +57,8 @@ pid_t Spawn(const std::filesystem::path& exe, const std::vector<std::string>& ar
 
 void RunLocal(const SuiteConfig& suite, const std::filesystem::path& runs_dir,
               const ExecutorOptions& options) {
+  CheckValid(suite, suite.source.string());
+  CheckValid(options, "run");
   const std::filesystem::path exe =
       options.executable.empty() ? std::filesystem::read_symlink("/proc/self/exe") : options.executable;
   const int workers = options.jobs > 0 ? options.jobs

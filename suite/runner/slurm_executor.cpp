@@ -10,6 +10,7 @@
 #include "retractbench/common/error.h"
 #include "retractbench/runner/executor.h"
 #include "retractbench/runner/job.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
 namespace {
@@ -37,6 +38,8 @@ std::string Quote(const std::string& s) {
 
 void RunSlurm(const SuiteConfig& suite, const std::filesystem::path& runs_dir_in,
               const ExecutorOptions& options, const std::vector<std::string>& report_command) {
+  CheckValid(suite, suite.source.string());
+  CheckValid(options, "run");
   const std::filesystem::path runs_dir = std::filesystem::absolute(runs_dir_in);
   const std::filesystem::path exe =
       options.executable.empty() ? std::filesystem::read_symlink("/proc/self/exe") : options.executable;

@@ -1,4 +1,4 @@
-rb_add_test(runner_tests SOURCES suite_config_test.cpp LIBS rb_runner)
+rb_add_test(runner_tests SOURCES suite_config_test.cpp evaluation_seeds_test.cpp LIBS rb_runner)
 
 # The Slurm executor on a real cluster (ci/slurm-up.sh starts one; .ci/run does).
 add_test(NAME slurm_executor_matches_local
@@ -17,3 +17,9 @@ add_test(NAME suite_variants_run_and_resume
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/variants_resume_test.sh $<TARGET_FILE:retractbench>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(suite_variants_run_and_resume PROPERTIES TIMEOUT 600)
+
+# train resumed keeps its first start_time; eval refuses to replace the suite's evaluation.
+add_test(NAME run_folder_train_resume_and_eval_overwrite
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_folder_cli_test.sh $<TARGET_FILE:retractbench>
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(run_folder_train_resume_and_eval_overwrite PROPERTIES TIMEOUT 300)

@@ -34,6 +34,9 @@ diff <(strip_speed "$work/whole/report/index.html") <(strip_speed "$work/killed/
 # Each manifest records the suite's episode cap, so a report of the run folders alone (no
 # --episode-steps; the grid is the suite's) normalises and counts successes as the run's own report does.
 grep -q '"max_episode_steps": 300' "$work/whole/runs/bullet-ppo-seed0/manifest.json"
+# The suite's evaluation records its writer and its first sampling seed (EvaluationSeed(0, test)).
+grep -q '"written_by": "suite"' "$work/whole/runs/bullet-ppo-seed0/evaluation-bullet.json"
+grep -q '"sampling_seed": 1000003' "$work/whole/runs/bullet-ppo-seed0/evaluation-bullet.json"
 "$exe" report "$work/whole/runs" --out "$work/plain" --grid 2x2 --no-render >/dev/null
 for t in sample_efficiency training; do diff "$work/whole/report/tables/$t.csv" "$work/plain/tables/$t.csv"; done
 start=$(date +%s.%N)

@@ -63,6 +63,8 @@ struct WarmStart {
   int epochs = 30;                        // passes over demos
   int batch_size = 256;                   // [samples]; a smaller remainder is dropped
   double learning_rate = 1e-3;            // Adam, constant
+
+  bool IsValid(std::string* why) const;  // demos may be null
 };
 
 // Trains for options.max_steps environment steps. `demos` is needed for GAIL/BC (else may be

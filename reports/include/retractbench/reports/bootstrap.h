@@ -1,5 +1,6 @@
 #pragma once
 // Percentile bootstrap for a mean over a two-level sample (seeds, then starts within a seed).
+#include <string>
 #include <cstdint>
 #include <vector>
 
@@ -9,6 +10,8 @@ struct BootstrapOptions {
   int resamples = 10000;
   std::uint64_t seed = 2021;  // fixed: the same data give the same interval on every machine
   double confidence = 0.95;
+
+  bool IsValid(std::string* why) const;
 };
 
 struct Interval {

@@ -19,6 +19,8 @@ struct FakeRunsOptions {
   bool frames = true;                    // write frames/montage.png (a small gradient)
   bool policy_fields = true;             // write policy_field.csv (PPO retracts only low down)
   std::uint64_t seed = 1;
+
+  bool IsValid(std::string* why) const;
 };
 
 // Writes RUNS_DIR/<backend>-<algo>-seed<N>/ for every combination.

@@ -15,6 +15,8 @@ struct GnuplotOptions {
   std::string font = "Helvetica";
   // false: write data and scripts but do not run gnuplot (tests on machines without it).
   bool render = true;
+
+  bool IsValid(std::string* why) const;
 };
 
 struct Figure {

@@ -1,6 +1,7 @@
 #pragma once
 // Learning curves (paper Fig. 4): each seed's normalised episode rewards averaged in equal bins
 // of environment steps, then the mean, min and max across seeds per bin.
+#include <string>
 #include <cstdint>
 #include <optional>
 #include <utility>
@@ -11,6 +12,8 @@ namespace rb {
 struct CurveOptions {
   // Bins over [0, total steps]; 50 bins of a 4M-step run are 80k steps (32 episodes of 2500).
   int bins = 50;
+
+  bool IsValid(std::string* why) const;
 };
 
 // One seed: the mean of the values of the episodes ending in each bin, (step, value) pairs in

@@ -46,6 +46,8 @@ struct ReportOptions {
   // runs whose frames the report shows; never checkpoints) to DIR/runs/<run>/, so the report can
   // be regenerated from itself and every number traced to a run's file.
   bool copy_runs = false;
+
+  bool IsValid(std::string* why) const;
 };
 
 struct ReportSummary {

@@ -12,6 +12,8 @@ namespace rb {
 struct EnvBenchmarkOptions {
   int free_steps = 1'000'000;  // free-motion steps timed
   int grasped_steps = 3'000;   // grasped steps timed (retraction back and forth)
+
+  bool IsValid(std::string* why) const;
 };
 
 struct EnvBenchmark {

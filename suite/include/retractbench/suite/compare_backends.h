@@ -29,6 +29,8 @@ struct BackendComparison {
 
 struct CompareOptions {
   int benchmark_grasped_steps = 2000;  // steps timed for grasped_steps_per_s
+
+  bool IsValid(std::string* why) const;
 };
 
 std::vector<BackendComparison> CompareBackends(const Scene& scene,

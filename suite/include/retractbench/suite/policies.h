@@ -26,11 +26,13 @@ TaskAction TowardAction(const Eigen::Vector3d& from, const Eigen::Vector3d& goal
 
 struct ExpertOptions {
   double hover_clearance = 8e-3;  // m above the tumour's top at which the expert travels
+
+  bool IsValid(std::string* why) const;
 };
 
 class ExpertPolicy final : public TaskPolicy {
  public:
-  explicit ExpertPolicy(ExpertOptions options = {}) : options_(options) {}
+  explicit ExpertPolicy(ExpertOptions options = {});  // throws if !options.IsValid()
   std::string name() const override { return "expert"; }
   void Reset(const RetractionTask&, std::uint64_t) override {}
   TaskAction Act(const RetractionTask& task) override;

@@ -4,6 +4,7 @@
 // (no sampling), so the field is exact and the same on every run. It shows, for example, whether
 // a policy that has grasped the fat moves towards p_T from points above the grasp, or falls back
 // on its approach behaviour there (docs/RESULTS.md).
+#include <string>
 #include <Eigen/Core>
 #include <vector>
 
@@ -17,6 +18,8 @@ struct PolicyFieldOptions {
   double x_min = -30e-3, x_max = 50e-3;  // x range, m (default: the training starts' x)
   double z_min = 20e-3, z_max = 70e-3;   // z range, m (default: kidney top to above p_T)
   double spacing = 2.5e-3;         // grid spacing in x and z, m
+
+  bool IsValid(std::string* why) const;
 };
 
 struct PolicyFieldPoint {

@@ -20,6 +20,8 @@ struct SuiteTaskOptions {
   std::optional<double> slip_strain;        // slip_strain: the grasp slips above this strain
   bool empty() const { return !observation_scale && !step && !slip_strain; }
   void ApplyTo(Scene* scene) const;
+
+  bool IsValid(std::string* why) const;
 };
 
 // A baseline algorithm (`algorithms:`) or a variant of one (`variants:`). Jobs, run folders and
@@ -43,6 +45,8 @@ struct SuiteEvaluation {
   // Also evaluate every policy on the scene's validation_grid, on its training backend
   // (validation-<backend>.json), to choose variants without the evaluation grid.
   bool validation = false;
+
+  bool IsValid(std::string* why) const;
 };
 
 struct SuiteJob {
@@ -70,6 +74,10 @@ struct SuiteConfig {
   Scene LoadSuiteScene() const;
   // ... and the task options of `algo` (a baseline's scene is LoadSuiteScene()'s).
   Scene LoadSuiteScene(const SuiteAlgorithm& algo) const;
+
+  // The ranges of docs/formats.md "Suite files" and each algorithm's options, fields named as
+  // in the file (algorithms.NAME.batch_size); RunJob and the executors check it.
+  bool IsValid(std::string* why) const;
 };
 
 // Reads a suite file; relative paths inside it are relative to the data directory.

@@ -45,6 +45,8 @@ struct WarmStartDemoOptions {
   double action_noise = 0.2;  // per branch, the probability that the executed action is uniform
                               // random (the recorded one stays the expert's): states off the
                               // expert's path, where a sampling policy goes (DART, Laskey 2017)
+
+  bool IsValid(std::string* why) const;
 };
 
 // ParkingExpert rollouts from training starts drawn from `rng`, labelled with its actions.
@@ -63,6 +65,8 @@ struct TrainBenchmarkOptions {
   // Empty: train in a scratch folder, removed afterwards. Otherwise the run folder, kept with a
   // manifest (so `retractbench eval --run DIR` can time an evaluation of the warm policy).
   std::filesystem::path run_dir;
+
+  bool IsValid(std::string* why) const;
 };
 
 struct TrainBenchmark {

@@ -20,6 +20,8 @@ struct ExecutorOptions {
   double progress_interval_s = 5.0;  // seconds between progress lines
   std::filesystem::path executable;  // the retractbench binary (default /proc/self/exe)
   std::string slurm_partition;       // empty: the cluster's default
+
+  bool IsValid(std::string* why) const;
 };
 
 // Runs every unfinished job; throws rb::Error naming the failed jobs and their logs.
