@@ -8,6 +8,7 @@
 
 #include "retractbench/backends/sheet_elasticity.h"
 #include "retractbench/common/error.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
 
@@ -36,8 +37,21 @@ namespace {
 
 }  // namespace
 
+bool SheetForceOptions::IsValid(std::string* why) const {
+  const std::pair<const char*, double> fields[] = {
+      {"stretch_stiffness", stretch_stiffness}, {"shear_stiffness", shear_stiffness},
+      {"bend_stiffness", bend_stiffness},       {"link_damping", link_damping},
+      {"plate_bending", plate_bending},         {"mass_damping", mass_damping},
+      {"contact_stiffness", contact_stiffness}, {"contact_damping", contact_damping},
+      {"friction", friction},                   {"slip_speed", slip_speed},
+      {"contact_offset", contact_offset},       {"max_friction_rate", max_friction_rate}};
+  for (const auto& [name, value] : fields)
+    if (!valid::InRange(why, name, value, 0.0, 1e300)) return false;
+  return true;
+}
+
 SheetForces::SheetForces(const FlapLattice& L, const Scene& scene, const SheetForceOptions& o)
-    : nx_(L.nx), ny_(L.ny), w_(L.nx + 2), o_(o) {
+    : nx_(L.nx), ny_(L.ny), w_(L.nx + 2), o_(CheckValid(o, "Simbody sheet forces")) {
   pad_ = 2 * w_ + 2;
   const int rows = ny_ + 2;
   const int total = 2 * pad_ + rows * w_;

@@ -36,6 +36,8 @@ struct SheetForceOptions {
   double slip_speed = 0;         // m/s at which friction reaches its Coulomb value
   double contact_offset = 0;     // m, node-to-surface distance at which contact starts
   double max_friction_rate = 0;  // 1/s: cap of the friction damper over the node's mass
+
+  bool IsValid(std::string* why) const;  // every field finite and >= 0
 };
 
 class SheetForces {

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "retractbench/backends/sheet_elasticity.h"
+#include "retractbench/common/error.h"
 
 namespace rb {
 namespace {
@@ -123,6 +124,20 @@ TEST_F(SheetForcesTest, AreMinusTheGradientOfThePotentialAndSkipDrivenNodes) {
           << "node " << node << " axis " << j;
     }
   }
+}
+
+TEST_F(SheetForcesTest, RefuseANegativeOrNonFiniteOptionNamingIt) {
+  SheetForceOptions o = Options();
+  o.friction = -0.1;
+  try {
+    SheetForces forces(L_, scene_, o);
+    ADD_FAILURE() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("Simbody sheet forces: friction: expected"), std::string::npos) << e.what();
+  }
+  o = Options();
+  o.plate_bending = std::nan("");
+  EXPECT_THROW(SheetForces(L_, scene_, o), Error);
 }
 
 }  // namespace

@@ -74,10 +74,10 @@ TEST(CalibrateOptions, PhantomShellFemReplayAndEquilibriaRefuseBadFields) {
   const std::vector<Eigen::Vector3d> grid(9, Eigen::Vector3d::Zero());
   ShellFemOptions f;
   f.step_tolerance = -1;
-  ExpectError([&] { ShellFem(3, 3, {0, 0}, {1, 1}, grid, ShellMaterial(), f); }, "shell FEM: step_tolerance: expected");
+  ExpectError([&] { ShellFem(3, 3, {0.0, 0.0}, {1.0, 1.0}, grid, ShellMaterial(), f); }, "shell FEM: step_tolerance: expected");
   ShellMaterial m;
   m.youngs_modulus = 0;
-  ExpectError([&] { ShellFem(3, 3, {0, 0}, {1, 1}, grid, m); }, "shell FEM: material: youngs_modulus: expected");
+  ExpectError([&] { ShellFem(3, 3, {0.0, 0.0}, {1.0, 1.0}, grid, m); }, "shell FEM: material: youngs_modulus: expected");
 
   std::unique_ptr<TissueBackend> bullet = MakeBackend("bullet", scene);
   ReplayOptions r;

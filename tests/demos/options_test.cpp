@@ -1,6 +1,7 @@
 // The demonstration tools' options, built in code, are checked by the function that takes them.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
 
 #include "retractbench/common/error.h"

@@ -1,6 +1,7 @@
 // The renderer's and the image helpers' options, built in code, are checked by their consumer.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
 
 #include "retractbench/common/error.h"

@@ -10,7 +10,6 @@
 //   the Fig. 3 frames episode:      B(s) - 1
 #include <cstdint>
 #include <filesystem>
-#include <nlohmann/json.hpp>
 
 namespace rb {
 
