@@ -154,7 +154,9 @@ bool SuiteConfig::IsValid(std::string* why) const {
     return false;
   }
   for (const SuiteAlgorithm& a : algorithms) {
-    const std::string where = (a.is_variant() ? "variants." : "algorithms.") + a.name;
+    // Baselines are named by their algorithm (ppo, gail); anything else is a variant.
+    const bool baseline = a.name == "ppo" || a.name == "gail";
+    const std::string where = (baseline ? "algorithms." : "variants.") + a.name;
     if (!That(why, IsValidName(a.name), where, "a name of [a-z0-9_-]") ||
         !That(why, a.algorithm == "ppo" || a.algorithm == "gail", where + ".algorithm",
               "ppo or gail, got '" + a.algorithm + "'")) {

@@ -129,7 +129,7 @@ TEST(OptionsIsValid, TheYamlPathKeepsItsFileAndLine) {
 TEST(OptionsIsValid, DemoPathIsWrittenAsAnEscapedScalarAndReadsBack) {
   TrainOptions o;
   o.gail.enabled = true;
-  for (const std::string path : {std::string("data/demos/expert-35.csv"), std::string("a \"quoted\" name.csv"),
+  for (const std::string& path : {std::string("data/demos/expert-35.csv"), std::string("a \"quoted\" name.csv"),
                                  std::string("back\\slash: #not a comment"), std::string("line\nbreak\t.csv")}) {
     o.gail.demo_path = path;
     const std::string yaml = TrainOptionsToYaml(o);
