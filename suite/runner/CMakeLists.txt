@@ -2,6 +2,7 @@
 # and rb_demos: a job needs the suite file and the demonstration reader.
 add_library(rb_runner
   job.cpp
+  evaluation_seeds.cpp
   progress.cpp
   local_executor.cpp
   slurm_executor.cpp
