@@ -13,6 +13,8 @@ foreach(module core imgproc imgcodecs)
 endforeach()
 
 add_library(rb_render
+  camera_model.cpp
+  fat_mesh.cpp
   renderer.cpp
   exposure.cpp
   images.cpp

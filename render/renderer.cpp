@@ -1,3 +1,5 @@
+// The OSMesa renderer: context, shaders, meshes and one frame per call (the camera model is
+// camera_model.cpp, the fat's mesh fat_mesh.cpp).
 #include "retractbench/render/renderer.h"
 
 // OSMesa exports the core GL entry points itself, so no loader is needed; never link libGL
@@ -11,7 +13,6 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
-#include <map>
 #include <tuple>
 #include <string>
 #include <utility>
@@ -19,122 +20,6 @@
 #include "retractbench/common/error.h"
 
 namespace rb {
-
-// ---------------------------------------------------------------------------------------------
-// Camera model
-
-CameraModel::CameraModel(const Camera& camera) : camera_(camera) {
-  forward_ = (camera.look_at - camera.position).normalized();
-  right_ = forward_.cross(camera.up).normalized();
-  up_ = right_.cross(forward_);
-  focal_px_ = 0.5 * camera.height / std::tan(0.5 * camera.vertical_fov_deg * M_PI / 180.0);
-}
-
-double CameraModel::Depth(const Eigen::Vector3d& p) const {
-  return forward_.dot(p - camera_.position);
-}
-
-Eigen::Vector2d CameraModel::Project(const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d d = p - camera_.position;
-  const double z = forward_.dot(d);
-  // Image x grows to the right, rows grow downwards (upright image).
-  return {0.5 * camera_.width + focal_px_ * right_.dot(d) / z,
-          0.5 * camera_.height - focal_px_ * up_.dot(d) / z};
-}
-
-Eigen::Matrix4f CameraModel::ClipFromWorld(double near, double far) const {
-  Eigen::Matrix4d view = Eigen::Matrix4d::Identity();
-  view.block<1, 3>(0, 0) = right_.transpose();
-  view.block<1, 3>(1, 0) = up_.transpose();
-  view.block<1, 3>(2, 0) = -forward_.transpose();
-  view.block<3, 1>(0, 3) = -view.block<3, 3>(0, 0) * camera_.position;
-  // Same intrinsics as Project(): x_ndc = 2 f x / (w z), y_ndc = 2 f y / (h z).
-  Eigen::Matrix4d proj = Eigen::Matrix4d::Zero();
-  proj(0, 0) = 2 * focal_px_ / camera_.width;
-  proj(1, 1) = 2 * focal_px_ / camera_.height;
-  proj(2, 2) = -(far + near) / (far - near);
-  proj(2, 3) = -2 * far * near / (far - near);
-  proj(3, 2) = -1;
-  return (proj * view).cast<float>();
-}
-
-Camera OverviewCamera(const Scene& scene, int width, int height) {
-  Camera c;
-  // Aimed above the kidney so that the flap lifted toward the target stays in frame.
-  c.look_at = scene.kidney.centre + Eigen::Vector3d(0, 0, scene.kidney.semi_axes.z());
-  // Far enough to frame the kidney's long axis and the lifted flap at a 40 degree field of view.
-  const double d = 3.3 * scene.kidney.semi_axes.maxCoeff();
-  c.position = c.look_at + d * Eigen::Vector3d(0.3, -1.0, 0.45).normalized();
-  c.up = Eigen::Vector3d::UnitZ();
-  c.width = width;
-  c.height = height;
-  c.vertical_fov_deg = 40;
-  return c;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Fat mesh
-
-FatMesh BuildFatMesh(const FatSurface& fat, double thickness) {
-  FatMesh mesh;
-  const int n = static_cast<int>(fat.nodes.size());
-  for (const auto& t : fat.triangles) {
-    for (int k : t) {
-      if (k < 0 || k >= n) throw Error("BuildFatMesh: triangle index out of range");
-    }
-  }
-  // Area-weighted vertex normals: smooth shading of the sheet, and the offset direction of the
-  // shell's two faces.
-  std::vector<Eigen::Vector3d> normal(n, Eigen::Vector3d::Zero());
-  for (const auto& t : fat.triangles) {
-    const Eigen::Vector3d f =
-        (fat.nodes[t[1]] - fat.nodes[t[0]]).cross(fat.nodes[t[2]] - fat.nodes[t[0]]);
-    for (int k : t) normal[k] += f;
-  }
-  for (auto& v : normal) {
-    const double len = v.norm();
-    v = len > 0 ? Eigen::Vector3d(v / len) : Eigen::Vector3d::UnitZ();
-  }
-  auto add = [&mesh](const Eigen::Vector3d& p, const Eigen::Vector3d& nrm) {
-    mesh.vertices.push_back(p.cast<float>());
-    mesh.normals.push_back(nrm.cast<float>());
-  };
-  if (thickness <= 0) {
-    for (const auto& t : fat.triangles) {
-      for (int k : t) add(fat.nodes[k], normal[k]);
-    }
-    return mesh;
-  }
-  const double h = 0.5 * thickness;
-  for (const auto& t : fat.triangles) {
-    for (int k : t) add(fat.nodes[k] + h * normal[k], normal[k]);
-    for (int j = 2; j >= 0; --j) add(fat.nodes[t[j]] - h * normal[t[j]], -normal[t[j]]);
-  }
-  // Rim: a quad between the two faces along every boundary edge (an edge of one triangle only).
-  std::map<std::pair<int, int>, int> edge_count;
-  for (const auto& t : fat.triangles) {
-    for (int j = 0; j < 3; ++j) {
-      const int a = t[j], b = t[(j + 1) % 3];
-      ++edge_count[{std::min(a, b), std::max(a, b)}];
-    }
-  }
-  for (const auto& t : fat.triangles) {
-    for (int j = 0; j < 3; ++j) {
-      const int a = t[j], b = t[(j + 1) % 3];
-      if (edge_count[{std::min(a, b), std::max(a, b)}] != 1) continue;
-      const Eigen::Vector3d at = fat.nodes[a] + h * normal[a], ab = fat.nodes[a] - h * normal[a];
-      const Eigen::Vector3d bt = fat.nodes[b] + h * normal[b], bb = fat.nodes[b] - h * normal[b];
-      Eigen::Vector3d out = (fat.nodes[b] - fat.nodes[a]).cross(normal[a] + normal[b]);
-      out = out.norm() > 0 ? Eigen::Vector3d(out.normalized()) : normal[a];
-      add(at, out), add(ab, out), add(bb, out);
-      add(at, out), add(bb, out), add(bt, out);
-    }
-  }
-  return mesh;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Renderer
 
 namespace {
 
