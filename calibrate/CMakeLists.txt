@@ -8,6 +8,7 @@ add_library(rb_calibrate
   phantom.cpp
   replay.cpp
   calibrate.cpp
+  calibration_json.cpp
   equilibria.cpp
 )
 target_include_directories(rb_calibrate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -109,4 +109,23 @@ MarkerErrors CompareMarkers(const PhantomMeasurements& m, const MarkerPositions&
   return e;
 }
 
+PhantomMeasurements WithSimulatedMarkers(const PhantomMeasurements& protocol,
+                                         const MarkerPositions& simulated, const std::string& backend) {
+  if (simulated.size() != static_cast<size_t>(protocol.num_positions())) {
+    throw Error("replay of " + backend + ": " + std::to_string(simulated.size()) + " marker positions, expected " +
+                std::to_string(protocol.num_positions()) + " (the protocol's)");
+  }
+  PhantomMeasurements replay = protocol;
+  size_t at = 0;
+  for (Eigen::Vector3d& p : replay.rest) p = simulated[at++];
+  for (GraspTrial& g : replay.grasps)
+    for (auto& step : g.markers)
+      for (Eigen::Vector3d& p : step) p = simulated[at++];
+  replay.metadata.generator = "retractbench calibrate --backend " + backend + " (replay with the fitted parameters)";
+  replay.metadata.seed.clear();
+  replay.metadata.model = backend + " backend";
+  replay.metadata.noise_sigma_mm = 0;
+  return replay;
+}
+
 }  // namespace rb

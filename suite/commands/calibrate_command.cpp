@@ -73,45 +73,12 @@ void AddCalibrate(CLI::App& app) {
     WriteFileAtomic(opt->out, fitted.ToYaml(opt->backend, provenance.str()));
     if (!opt->replay_out.empty()) {
       const MarkerPositions x = SimulateProtocol(opt->backend, scene, fitted, m, options.replay);
-      PhantomMeasurements replay = m;
-      size_t at = 0;
-      for (Eigen::Vector3d& p : replay.rest) p = x[at++];
-      for (GraspTrial& g : replay.grasps)
-        for (auto& step : g.markers)
-          for (Eigen::Vector3d& p : step) p = x[at++];
-      replay.metadata.generator = "retractbench calibrate --backend " + opt->backend + " (replay with the fitted parameters)";
-      replay.metadata.seed.clear();
-      replay.metadata.model = opt->backend + " backend";
-      replay.metadata.noise_sigma_mm = 0;
-      WriteMeasurements(opt->replay_out, replay);
+      WriteMeasurements(opt->replay_out, WithSimulatedMarkers(m, x, opt->backend));
     }
 
-    nlohmann::json j = {{"backend", r.backend},
-                        {"measurements", opt->measurements},
-                        {"out", opt->out},
-                        {"rmse_before_mm", r.before.overall_mm},
-                        {"rmse_after_mm", r.after.overall_mm},
-                        {"rest_rmse_before_mm", r.before.rest_mm},
-                        {"rest_rmse_after_mm", r.after.rest_mm},
-                        {"per_grasp_rmse_before_mm", r.before.per_grasp_mm},
-                        {"per_grasp_rmse_after_mm", r.after.per_grasp_mm},
-                        {"iterations", r.iterations},
-                        {"simulations", r.simulations},
-                        {"grid_evaluations", r.grid_evaluations},
-                        {"search_evaluations", r.search_evaluations},
-                        {"seconds", r.seconds},
-                        {"termination", r.termination},
-                        {"substeps", r.substeps}};
-    nlohmann::json params = nlohmann::json::object(), before = nlohmann::json::object(),
-                   sd = nlohmann::json::object();
-    for (const FittedParameter& p : r.parameters) {
-      params[p.name] = p.after;
-      before[p.name] = p.before;
-      sd[p.name] = std::isfinite(p.std_dev) ? nlohmann::json(p.std_dev) : nlohmann::json(nullptr);
-    }
-    j["parameters"] = params;
-    j["parameters_before"] = before;
-    j["std_dev"] = sd;
+    nlohmann::json j = CalibrationReportJson(r);
+    j["measurements"] = opt->measurements;
+    j["out"] = opt->out;
     if (opt->json) {
       std::cout << j.dump() << "\n";
       return;

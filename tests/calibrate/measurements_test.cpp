@@ -1,7 +1,11 @@
 // The phantom measurement CSV: round trip and refusal of malformed files naming file and line.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "retractbench/calibrate/calibrate.h"
 #include "retractbench/calibrate/measurements.h"
+#include "retractbench/calibrate/replay.h"
 #include "retractbench/common/error.h"
 
 namespace rb {
@@ -69,6 +73,38 @@ TEST(PhantomMeasurements, RefusesMalformedFilesNamingFileAndLine) {
   EXPECT_NE(ExpectError(good + "1,10.0000,5.0000,3\n").find("expected 13 columns"), std::string::npos);
   EXPECT_NE(ExpectError("").find("no column header"), std::string::npos);
   EXPECT_THROW(ReadMeasurements("/nonexistent/phantom.csv"), Error);
+}
+
+TEST(PhantomMeasurements, ReplayReplacesEveryMarkerInTheProtocolsOrder) {
+  const PhantomMeasurements m = Small();
+  MarkerPositions x;
+  for (int i = 0; i < m.num_positions(); ++i) x.emplace_back(0.001 * i, 0, 0);
+  const PhantomMeasurements r = WithSimulatedMarkers(m, x, "bullet");
+  EXPECT_EQ(MeasuredPositions(r), x);
+  EXPECT_EQ(r.layout, m.layout);
+  EXPECT_EQ(r.grasps[1].displacement, m.grasps[1].displacement);
+  EXPECT_EQ(r.metadata.model, "bullet backend");
+  EXPECT_EQ(r.metadata.noise_sigma_mm, 0);
+  EXPECT_TRUE(r.metadata.seed.empty());
+  x.pop_back();
+  EXPECT_THROW(WithSimulatedMarkers(m, x, "bullet"), Error);
+}
+
+TEST(CalibrationReport, JsonHoldsTheFitAndNullForAnUnknownDeviation) {
+  CalibrationReport r;
+  r.backend = "simbody";
+  r.before.overall_mm = 2;
+  r.after.overall_mm = 0.5;
+  r.after.per_grasp_mm = {0.4, 0.6};
+  r.parameters = {{"youngs_modulus", "kPa", 40, 55, 1.5}, {"damping", "", 1, 2, NAN}};
+  const nlohmann::json j = CalibrationReportJson(r);
+  EXPECT_EQ(j["backend"], "simbody");
+  EXPECT_EQ(j["rmse_after_mm"], 0.5);
+  EXPECT_EQ(j["per_grasp_rmse_after_mm"], nlohmann::json({0.4, 0.6}));
+  EXPECT_EQ(j["parameters"]["youngs_modulus"], 55);
+  EXPECT_EQ(j["parameters_before"]["youngs_modulus"], 40);
+  EXPECT_EQ(j["std_dev"]["youngs_modulus"], 1.5);
+  EXPECT_TRUE(j["std_dev"]["damping"].is_null());
 }
 
 }  // namespace

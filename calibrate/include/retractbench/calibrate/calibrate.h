@@ -4,6 +4,7 @@
 // numeric step is relative to |p|) and makes the fit scale-free. The simulator is not
 // differentiable: Jacobians are central differences with a relative step of a few percent in
 // value (far above the settling noise), and each marker's 3D error carries a Huber loss.
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,11 @@ struct CalibrationReport {
 CalibrationReport Calibrate(const std::string& backend, const Scene& scene, const Parameters& start,
                             const PhantomMeasurements& measurements, const CalibrationOptions& options,
                             Parameters* fitted);
+
+// The report as the JSON object `retractbench calibrate --json` prints (with the command's
+// "measurements" and "out" added): RMSEs in mm, parameters before and after, their standard
+// deviations (null where the covariance is rank deficient).
+nlohmann::json CalibrationReportJson(const CalibrationReport& report);
 
 // The markers a backend with these parameters gives for the protocol (build, settle, replay).
 MarkerPositions SimulateProtocol(const std::string& backend, const Scene& scene,

@@ -37,6 +37,12 @@ MarkerPositions MeasuredPositions(const PhantomMeasurements& m);
 // (which nodes fall inside the capture radius on a given grid), not the tissue.
 std::vector<char> VisibleMarkers(const PhantomMeasurements& m, double occlusion_mm);
 
+// The protocol's measurements with every marker position replaced by `simulated` (in
+// MeasuredPositions' order), as a backend's replay to write in the measurement format: metadata
+// name the backend, noise 0. Throws rb::Error if `simulated` does not match the protocol.
+PhantomMeasurements WithSimulatedMarkers(const PhantomMeasurements& protocol,
+                                         const MarkerPositions& simulated, const std::string& backend);
+
 struct MarkerErrors {
   double overall_mm = 0;                // RMSE over every visible marker position, mm
   double rest_mm = 0;                   // rest markers only
