@@ -1,7 +1,6 @@
 # rb_algorithms: PPO and GAIL with ML-Agents semantics, Eigen networks, validation tasks.
 # Knows nothing of tissue (docs/ARCHITECTURE.md).
 add_library(rb_algorithms
-  rng.cpp
   networks.cpp
   adam.cpp
   losses.cpp

@@ -33,9 +33,9 @@ DemoSet GenerateDemos(RetractionTask& task, const GenerateOptions& options,
     bool done = false;
     for (int attempt = 0; attempt < options.attempts && !done; ++attempt) {
       // One stream per (seed, episode, attempt): episode i does not depend on the count.
-      const std::uint64_t key = demos_detail::MixSeed(
-          demos_detail::MixSeed(options.seed) ^ (static_cast<std::uint64_t>(i) << 8 | attempt));
-      demos_detail::PortableRandom rng(key);
+      const std::uint64_t key = MixSeed(
+          MixSeed(options.seed) ^ (static_cast<std::uint64_t>(i) << 8 | attempt));
+      Rng rng(MixSeed(key));
       const Box& box = scene.training_starts;
       const Eigen::Vector3d start(rng.Uniform(box.min.x(), box.max.x()),
                                   rng.Uniform(box.min.y(), box.max.y()),

@@ -50,7 +50,7 @@ Eigen::Vector3d HumanLikeExpert::PointAt(const Path& path, double s) const {
 
 void HumanLikeExpert::Reset(const RetractionTask& task, std::uint64_t seed) {
   const HumanLikeExpertOptions& o = options_;
-  rng_.Seed(seed);
+  rng_ = Rng(MixSeed(seed));
   paths_.clear();
   current_ = 0;
   s_ = 0;
@@ -63,7 +63,7 @@ void HumanLikeExpert::Reset(const RetractionTask& task, std::uint64_t seed) {
 
   // Grasp target: uniform over a disc around the tumour centroid (top view).
   const Eigen::Vector3d& q = scene.tumour.centre;
-  const double r = o.grasp_radius * std::sqrt(rng_.Unit());
+  const double r = o.grasp_radius * std::sqrt(rng_.Uniform());
   const double phi = rng_.Uniform(0, 2 * M_PI);
   const double fat_top = q.z() + scene.tumour.radius + scene.fat.thickness;
   const Eigen::Vector3d hover(q.x() + r * std::cos(phi), q.y() + r * std::sin(phi),

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "retractbench/common/error.h"
-#include "splitmix64.h"
+#include "retractbench/common/random.h"
 
 namespace rb {
 namespace {

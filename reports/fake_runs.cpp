@@ -11,7 +11,7 @@
 #include "retractbench/common/error.h"
 #include "retractbench/reports/csv.h"
 #include "retractbench/reports/runs.h"
-#include "splitmix64.h"
+#include "retractbench/common/random.h"
 
 namespace rb {
 namespace fs = std::filesystem;

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "retractbench/algorithms/rng.h"
+#include "retractbench/common/random.h"
 #include "retractbench/render/renderer.h"
 #include "retractbench/suite/policies.h"
 #include "retractbench/suite/retraction_environment.h"

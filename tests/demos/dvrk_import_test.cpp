@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "retractbench/common/error.h"
-#include "retractbench/demos/portable_random.h"
+#include "retractbench/common/random.h"
 #include "retractbench/demos/psm_kinematics.h"
 #include "test_support.h"
 
@@ -67,7 +67,7 @@ TEST(DvrkImportTest, RegistrationIsValidated) {
 // The quantiser alone: while the goal moves at most one step per axis per step, tracking the
 // absolute goal keeps the tip within half a step of it per axis (no drift).
 TEST(DvrkImportTest, QuantiserErrorIsAtMostHalfAStepPerAxis) {
-  demos_detail::PortableRandom rng(5);
+  Rng rng(MixSeed(5));
   const double step = 0.5e-3;
   Eigen::Vector3d goal(0.01, -0.02, 0.05), tip = goal;
   double worst = 0;

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "retractbench/algorithms/rng.h"
+#include "retractbench/common/random.h"
 
 namespace rb {
 

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "retractbench/algorithms/rng.h"
+#include "retractbench/common/random.h"
 
 namespace rb {
 

@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "retractbench/demos/portable_random.h"
+#include "retractbench/common/random.h"
 #include "retractbench/suite/policies.h"
 
 namespace rb {
@@ -62,7 +62,7 @@ class HumanLikeExpert final : public TaskPolicy {
   void AdvanceHand(const RetractionTask& task);
 
   HumanLikeExpertOptions options_;
-  demos_detail::PortableRandom rng_;
+  Rng rng_{MixSeed(0)};
   ExpertPolicy fallback_;
   std::vector<Path> paths_;
   std::size_t current_ = 0;

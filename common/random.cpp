@@ -1,4 +1,4 @@
-#include "retractbench/algorithms/rng.h"
+#include "retractbench/common/random.h"
 
 #include <cmath>
 #include <numbers>
@@ -14,6 +14,11 @@ std::uint64_t Rng::UniformInt(std::uint64_t n) {
   std::uint64_t x = engine_();
   while (x >= limit) x = engine_();
   return x % n;
+}
+
+int Rng::UniformInt(int lo, int hi) {
+  if (hi < lo) throw Error("Rng::UniformInt: expected lo <= hi");
+  return lo + static_cast<int>(UniformInt(static_cast<std::uint64_t>(static_cast<std::int64_t>(hi) - lo) + 1));
 }
 
 double Rng::Normal() {
