@@ -14,11 +14,6 @@ add_library(rb_reports
   report.cpp
   report_tables.cpp
   variants_table.cpp
-  fake_runs.cpp
 )
 target_include_directories(rb_reports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rb_reports PUBLIC rb_common nlohmann_json::nlohmann_json)
-
-# Writes a synthetic RUNS_DIR with the suite's layout, for tests and for looking at a report.
-add_executable(make_fake_runs tools/make_fake_runs.cpp)
-target_link_libraries(make_fake_runs PRIVATE rb_reports)

@@ -14,6 +14,7 @@ function(rb_add_test name)
                        DISCOVERY_TIMEOUT 60)
 endfunction()
 
+add_subdirectory(support)  # fixtures shared by the test executables
 foreach(dir common backends render algorithms calibrate reports suite demos runner python fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

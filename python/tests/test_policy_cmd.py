@@ -49,7 +49,9 @@ def test_policy_cmd_writes_a_run_folder(exe, tmp_path):
 
 def test_report_shows_external_beside_ppo_and_gail(exe, tmp_path, source_dir):
     runs = tmp_path / "runs"
-    fake = os.path.join(os.path.dirname(os.path.dirname(exe)), "reports", "make_fake_runs")
+    # A test tool (tests/support/), not part of the package: CTest passes its path.
+    fake = os.environ.get("RETRACTBENCH_MAKE_FAKE_RUNS",
+                          os.path.join(os.path.dirname(os.path.dirname(exe)), "tests", "support", "make_fake_runs"))
     r = run([fake, str(runs), "--steps", "20000", "--seeds", "1", "--no-frames"])
     assert r.returncode == 0, r.stderr
     r = run([exe, "eval", "--policy-cmd", POLICY, "--out", str(runs / "bullet-descend-seed0"),

@@ -29,7 +29,7 @@
 #include "retractbench/common/json_file.h"
 #include "retractbench/common/yaml_map.h"
 #include "retractbench/demos/demo_file.h"
-#include "retractbench/reports/fake_runs.h"
+#include "retractbench/testing/fake_runs.h"
 #include "retractbench/reports/runs.h"
 #include "retractbench/suite/suite_config.h"
 

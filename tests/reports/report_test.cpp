@@ -8,7 +8,7 @@
 
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
-#include "retractbench/reports/fake_runs.h"
+#include "retractbench/testing/fake_runs.h"
 #include "retractbench/reports/tables.h"
 #include "test_dir.h"
 

@@ -1,4 +1,4 @@
-#include "retractbench/reports/fake_runs.h"
+#include "retractbench/testing/fake_runs.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,12 +1,12 @@
 // make_fake_runs RUNS_DIR [--steps N] [--seeds N] [--no-frames]: writes a synthetic RUNS_DIR
-// with the suite's layout (reports/include/retractbench/reports/fake_runs.h), for looking at
+// with the suite's layout (tests/support/include/retractbench/testing/fake_runs.h), for looking at
 // `retractbench report` output before real runs exist.
 #include <cstring>
 #include <iostream>
 #include <string>
 
 #include "retractbench/common/error.h"
-#include "retractbench/reports/fake_runs.h"
+#include "retractbench/testing/fake_runs.h"
 
 int main(int argc, char** argv) {
   rb::FakeRunsOptions options;
