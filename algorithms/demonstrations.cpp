@@ -4,6 +4,7 @@
 
 #include "retractbench/algorithms/policy.h"
 #include "retractbench/common/atomic_file.h"
+#include "retractbench/common/csv.h"
 #include "retractbench/common/error.h"
 
 namespace rb {
@@ -39,44 +40,24 @@ void Demonstrations::Validate(int obs_size, const std::vector<int>& branches) co
 
 Demonstrations LoadDemonstrationsCsv(const std::filesystem::path& path,
                                      const std::vector<int>& branch_sizes) {
-  std::istringstream in(ReadFile(path));
-  std::string line;
-  if (!std::getline(in, line)) throw Error(path.string() + ": empty file, expected a header");
-  std::vector<std::string> header;
-  {
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) header.push_back(cell);
-  }
+  CsvReader in(ReadFile(path), path.string());
+  if (!in.Next()) throw Error(path.string() + ": empty file, expected a header");
+  const std::vector<std::string> header = in.fields();
   const int nb = static_cast<int>(branch_sizes.size());
   const int cols = static_cast<int>(header.size());
   const int obs_size = cols - 3 - nb;
-  if (obs_size < 1 || header[0] != "episode" || header[cols - 1] != "done")
-    throw Error(path.string() + ":1: expected header episode,obs_0..,action_0..,reward,done");
+  if (in.comment() || obs_size < 1 || header[0] != "episode" || header[cols - 1] != "done")
+    in.Fail("expected header episode,obs_0..,action_0..,reward,done");
+  in.SetColumnNames(header);
   Demonstrations d;
   d.observation_size = obs_size;
   d.branch_sizes = branch_sizes;
   long current = -1;
-  int line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty()) continue;
+  while (in.Next()) {
+    if (in.comment()) in.Fail("expected a record, got a comment line (this file has none)");
+    in.ExpectFields(cols);
     std::vector<double> v;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) {
-      try {
-        size_t used = 0;
-        v.push_back(std::stod(cell, &used));
-        if (used != cell.size()) throw std::invalid_argument(cell);
-      } catch (const std::exception&) {
-        throw Error(path.string() + ":" + std::to_string(line_no) + ": '" + cell +
-                    "' is not a number");
-      }
-    }
-    if (static_cast<int>(v.size()) != cols)
-      throw Error(path.string() + ":" + std::to_string(line_no) + ": expected " +
-                  std::to_string(cols) + " columns, got " + std::to_string(v.size()));
+    for (int c = 0; c < cols; ++c) v.push_back(in.Number(c));
     const long ep = static_cast<long>(v[0]);
     if (ep != current) {
       d.episodes.emplace_back();

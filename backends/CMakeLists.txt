@@ -2,8 +2,14 @@
 # registry, and one folder per physics engine.
 # Simbody ships a CMake config with un-namespaced targets (SimTKsimbody, SimTKmath, SimTKcommon).
 find_package(Simbody REQUIRED)
+# rb_scene: the scene file reader alone (common and Eigen, no physics), so that rb_reports can
+# read scenes with the one parser without linking Bullet or Simbody.
+add_library(rb_scene scene.cpp)
+target_include_directories(rb_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(rb_scene PRIVATE RETRACTBENCH_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_link_libraries(rb_scene PUBLIC rb_common Eigen3::Eigen)
+
 add_library(rb_backends
-  scene.cpp
   flap.cpp
   sheet_elasticity.cpp
   geometry.cpp
@@ -38,9 +44,7 @@ target_link_libraries(rb_backend_simbody PRIVATE rb_common Eigen3::Eigen SimTKsi
 target_sources(rb_backends PRIVATE $<TARGET_OBJECTS:rb_backend_simbody>)
 target_include_directories(rb_backends PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(rb_backends PRIVATE
-  RETRACTBENCH_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-target_link_libraries(rb_backends PUBLIC rb_common Eigen3::Eigen PRIVATE PkgConfig::BULLET SimTKsimbody)
+target_link_libraries(rb_backends PUBLIC rb_scene rb_common Eigen3::Eigen PRIVATE PkgConfig::BULLET SimTKsimbody)
 
 # Developer tool: times one backend (settle, grasped env steps/s) and prints JSON.
 add_executable(rb_bench_backend tools/bench_backend.cpp)

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "retractbench/common/atomic_file.h"
+#include "retractbench/common/csv.h"
 #include "retractbench/common/error.h"
 
 namespace rb {
@@ -24,15 +25,6 @@ std::string Mm(double metres) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.4f", metres * 1e3);  // 0.1 um: far below tracking noise
   return buf;
-}
-
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) out.push_back(field);
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
 }
 
 }  // namespace
@@ -92,23 +84,11 @@ PhantomMeasurements ParseMeasurements(const std::string& text, const std::string
   PhantomMeasurements m;
   m.source = source;
   std::map<std::string, std::string> meta;
-  std::istringstream in(text);
-  std::string line;
-  int lineno = 0;
+  CsvReader in(text, source);
   bool header = false;
-  auto fail = [&](const std::string& what) -> void {
-    throw Error(source + ":" + std::to_string(lineno) + ": " + what);
-  };
+  auto fail = [&](const std::string& what) -> void { in.Fail(what); };
   auto number = [&](const std::string& field, const char* column) {
-    size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(field, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != field.size() || !std::isfinite(v))
-      fail(std::string("column '") + column + "': expected a finite number, got \"" + field + "\"");
+    const double v = ParseCsvNumber(field, in.Where() + ": column '" + column + "'");
     // Lengths as in scene files: within a metre of the origin (CheckAgainstScene bounds them
     // further by the scene's workspace).
     if (std::abs(v) > 1000) fail(std::string("column '") + column + "': expected a value in [-1000, 1000] mm, got \"" + field + "\"");
@@ -120,11 +100,9 @@ PhantomMeasurements ParseMeasurements(const std::string& text, const std::string
   };
   int grasp = -1, step = -1, marker = 0;
   bool in_rest = true;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    if (line[0] == '#') {
+  while (in.Next()) {
+    const std::string& line = in.text();
+    if (in.comment()) {
       if (header) fail("metadata after the column header");
       const size_t colon = line.find(':');
       if (colon == std::string::npos) continue;  // the title line and free comments
@@ -159,9 +137,8 @@ PhantomMeasurements ParseMeasurements(const std::string& text, const std::string
         fail("metadata 'noise_sigma_mm': expected a value in [0, 100] mm");
       continue;
     }
-    const std::vector<std::string> f = SplitCsv(line);
-    if (static_cast<int>(f.size()) != kNumColumns)
-      fail("expected " + std::to_string(kNumColumns) + " columns, got " + std::to_string(f.size()));
+    in.ExpectFields(kNumColumns);
+    const std::vector<std::string>& f = in.fields();
     const Eigen::Vector2d uv(number(f[8], "marker_x_mm") * 1e-3, number(f[9], "marker_y_mm") * 1e-3);
     const Eigen::Vector3d x(number(f[10], "x_mm") * 1e-3, number(f[11], "y_mm") * 1e-3,
                             number(f[12], "z_mm") * 1e-3);
@@ -211,7 +188,10 @@ PhantomMeasurements ParseMeasurements(const std::string& text, const std::string
     t.markers.back().push_back(x);
     ++marker;
   }
-  if (!header) { lineno = std::max(lineno, 1); fail("no column header: not a phantom measurement file"); }
+  if (!header) {
+    throw Error(source + ":" + std::to_string(std::max(in.line(), 1)) +
+                ": no column header: not a phantom measurement file");
+  }
   if (m.layout.empty()) fail("no rest rows");
   if (m.grasps.empty()) fail("no grasp rows");
   if (marker != static_cast<int>(m.layout.size())) fail("the last step is missing markers");

@@ -1,4 +1,4 @@
-# rb_common: the few helpers every library shares (errors, strict YAML and JSON reading, names,
+# rb_common: the few helpers every library shares (errors, strict YAML, JSON and CSV reading, names,
 # atomic writes, thread CPU time, portable random numbers).
 add_library(rb_common
   yaml_map.cpp
@@ -7,6 +7,7 @@ add_library(rb_common
   names.cpp
   json_file.cpp
   dir_lock.cpp
+  csv.cpp
   random.cpp
 )
 target_include_directories(rb_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

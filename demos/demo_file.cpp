@@ -1,13 +1,12 @@
 #include "retractbench/demos/demo_file.h"
 
-#include <charconv>
 #include <cmath>
 #include <optional>
 #include <cstdio>
 #include <set>
-#include <sstream>
 
 #include "retractbench/common/atomic_file.h"
+#include "retractbench/common/csv.h"
 #include "retractbench/common/error.h"
 #include "retractbench/suite/retraction_environment.h"
 
@@ -38,71 +37,23 @@ void AppendFixed(std::string& out, double v, int decimals) {
   out += s;
 }
 
-class RowParser {
- public:
-  RowParser(std::string where, const std::string& line) : where_(std::move(where)) {
-    std::size_t begin = 0;
-    for (;;) {
-      const std::size_t comma = line.find(',', begin);
-      fields_.push_back(line.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin));
-      if (comma == std::string::npos) break;
-      begin = comma + 1;
-    }
-    if (static_cast<int>(fields_.size()) != kColumnCount) {
-      throw Error(where_ + ": expected " + std::to_string(kColumnCount) + " comma-separated columns (" +
-                  kColumns + "), got " + std::to_string(fields_.size()));
-    }
-  }
-  double Number(int column) const {
-    const std::string& f = fields_[column];
-    double v = 0;
-    const auto [end, ec] = std::from_chars(f.data(), f.data() + f.size(), v);
-    if (ec != std::errc() || end != f.data() + f.size() || !std::isfinite(v)) {
-      Fail(column, "a finite number");
-    }
-    return v;
-  }
-  long Integer(int column, long lo, long hi) const {
-    const std::string& f = fields_[column];
-    long v = 0;
-    const auto [end, ec] = std::from_chars(f.data(), f.data() + f.size(), v);
-    if (ec != std::errc() || end != f.data() + f.size() || v < lo || v > hi) {
-      Fail(column, "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    }
-    return v;
-  }
-  [[noreturn]] void Fail(int column, const std::string& expected) const {
-    throw Error(where_ + ": column " + std::to_string(column + 1) + " (" + ColumnName(column) +
-                "): expected " + expected + ", got \"" + fields_[column] + "\"");
-  }
-  static std::string ColumnName(int column) {
-    std::stringstream ss(kColumns);
-    std::string name;
-    for (int i = 0; i <= column; ++i) std::getline(ss, name, ',');
-    return name;
-  }
-
- private:
-  std::string where_;
-  std::vector<std::string> fields_;
-};
-
 struct ParsedRow {
   long episode = 0, t = 0;
   DemoStep step;
   std::string where;
 };
 
-ParsedRow ParseRow(const std::string& where, const std::string& line) {
-  const RowParser row(where, line);
+// The current record of `in` (its column names set from kColumns).
+ParsedRow ParseRow(const CsvReader& in) {
+  in.ExpectFields(kColumnCount);
   ParsedRow r;
-  r.where = where;
-  r.episode = row.Integer(0, 0, 1'000'000'000);
-  r.t = row.Integer(1, 0, 1'000'000'000);
-  for (int i = 0; i < 12; ++i) r.step.state[i] = row.Number(2 + i);
-  for (int i = 0; i < 3; ++i) r.step.action[i] = static_cast<int>(row.Integer(14 + i, -1, 1));
-  r.step.reward = row.Number(17);
-  r.step.done = row.Integer(18, 0, 1) == 1;
+  r.where = in.Where();
+  r.episode = in.Integer(0, 0, 1'000'000'000);
+  r.t = in.Integer(1, 0, 1'000'000'000);
+  for (int i = 0; i < 12; ++i) r.step.state[i] = in.Number(2 + i);
+  for (int i = 0; i < 3; ++i) r.step.action[i] = static_cast<int>(in.Integer(14 + i, -1, 1));
+  r.step.reward = in.Number(17);
+  r.step.done = in.Integer(18, 0, 1) == 1;
   return r;
 }
 
@@ -236,23 +187,21 @@ void WriteDemoSet(const std::filesystem::path& path, const DemoSet& demos) {
 DemoSet ParseDemoSet(const std::string& text, const std::string& source, const Scene& scene) {
   DemoSet demos;
   DemoMetadata& m = demos.metadata;
-  std::istringstream in(text);
-  std::string line;
-  int line_no = 0;
-  auto where = [&] { return source + ":" + std::to_string(line_no); };
+  CsvReader in(text, source);
+  auto where = [&] { return in.Where(); };
 
   // Header: `# key: value` lines up to the column line.
   std::set<std::string> seen;
   bool columns = false;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line == kTitle) continue;
+  while (in.Next()) {
+    const std::string& line = in.text();
+    if (line == kTitle) continue;
     if (line == kColumns) {
       columns = true;
+      in.SetColumnNames(in.fields());
       break;
     }
-    if (line[0] != '#') {
+    if (!in.comment()) {
       throw Error(where() + ": expected a '# key: value' metadata line or the column line \"" +
                   kColumns + "\"");
     }
@@ -295,11 +244,9 @@ DemoSet ParseDemoSet(const std::string& text, const std::string& source, const S
   auto finish_episode = [&](const ParsedRow& last) {
     if (last.step.done) CheckTerminal(last, scene);
   };
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    ParsedRow r = ParseRow(where(), line);
+  while (in.Next()) {
+    if (in.comment()) in.Fail("expected a demonstration row, got a comment line (metadata goes before the column line)");
+    ParsedRow r = ParseRow(in);
     CheckState(r, scene);
     const long next_episode = previous ? previous->episode + 1 : 0;
     if (previous && r.episode == previous->episode) {

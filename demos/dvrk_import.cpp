@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <sstream>
 
-#include "csv_fields.h"
 #include "retractbench/common/atomic_file.h"
+#include "retractbench/common/csv.h"
 #include "retractbench/common/error.h"
 #include "retractbench/common/yaml_map.h"
 #include "retractbench/demos/psm_kinematics.h"
@@ -57,16 +57,12 @@ DvrkRecording ParseDvrkCsv(const std::string& text, const std::string& source,
   static const std::vector<std::string> kTip = {"time", "x", "y", "z", "jaw"};
   static const std::vector<std::string> kJoints = {"time", "q1", "q2", "q3", "q4", "q5", "q6", "jaw"};
   DvrkRecording rec;
-  std::istringstream in(text);
-  std::string line;
-  int line_no = 0;
+  CsvReader in(text, source);
   const std::vector<std::string>* header = nullptr;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    const std::string where = source + ":" + std::to_string(line_no);
-    const std::vector<std::string> f = demos_detail::SplitCsv(line);
+  while (in.Next()) {
+    if (in.comment()) continue;
+    const std::string where = in.Where();
+    const std::vector<std::string>& f = in.fields();
     if (!header) {
       if (f == kTip) {
         header = &kTip;
@@ -75,16 +71,14 @@ DvrkRecording ParseDvrkCsv(const std::string& text, const std::string& source,
         rec.joints = true;
       } else {
         throw Error(where + ": expected the header \"time,x,y,z,jaw\" (tip positions) or "
-                    "\"time,q1,q2,q3,q4,q5,q6,jaw\" (joint values), got \"" + line + "\"");
+                    "\"time,q1,q2,q3,q4,q5,q6,jaw\" (joint values), got \"" + in.text() + "\"");
       }
+      in.SetColumnNames(*header);
       continue;
     }
-    if (f.size() != header->size()) {
-      throw Error(where + ": expected " + std::to_string(header->size()) + " columns, got " +
-                  std::to_string(f.size()));
-    }
+    in.ExpectFields(header->size());
     std::vector<double> v;
-    for (std::size_t i = 0; i < f.size(); ++i) v.push_back(demos_detail::ParseFinite(f[i], where, (*header)[i]));
+    for (std::size_t i = 0; i < f.size(); ++i) v.push_back(in.Number(i));
     if (!rec.time.empty() && !(v[0] > rec.time.back())) {
       throw Error(where + ": time " + f[0] + " s does not increase (previous " +
                   std::to_string(rec.time.back()) + " s)");

@@ -1,13 +1,9 @@
 #include "retractbench/reports/runs.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
-#include <cstdio>
-#include <ctime>
 #include <nlohmann/json.hpp>
 #include <regex>
-#include <sstream>
 
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
@@ -16,152 +12,14 @@
 #include "retractbench/common/yaml_map.h"
 #include "retractbench/reports/csv.h"
 
+#include "csv_rows.h"
+#include "json_reader.h"
+
 namespace rb {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::array<double, 2> SceneOutline::GridPoint(int ix, int iy) const {
-  // A single row or column sits at the range's start, as the suite's grid does.
-  const double fx = nx > 1 ? static_cast<double>(ix) / (nx - 1) : 0.0;
-  const double fy = ny > 1 ? static_cast<double>(iy) / (ny - 1) : 0.0;
-  return {grid_x_mm[0] + fx * (grid_x_mm[1] - grid_x_mm[0]),
-          grid_y_mm[0] + fy * (grid_y_mm[1] - grid_y_mm[0])};
-}
-
-SceneOutline SceneOutline::ValidationOutline() const {
-  SceneOutline v = *this;
-  v.grid_x_mm = validation_x_mm;
-  v.grid_y_mm = validation_y_mm;
-  v.nx = validation_nx;
-  v.ny = validation_ny;
-  return v;
-}
-
 namespace {
-
-std::array<double, 2> Range(const YamlMap& m, const std::string& key) {
-  const std::vector<double> v = m.Numbers(key);
-  if (v.size() != 2 || !(v[0] < v[1])) {
-    throw Error(m.Where(key) + ": expected [min, max] with min < max");
-  }
-  return {v[0], v[1]};
-}
-
-json ParseJsonFile(const fs::path& path) { return LoadJsonFile(path); }
-
-// Typed access to a JSON object with messages naming the file and key.
-class JsonReader {
- public:
-  JsonReader(const json& j, std::string where) : j_(j), where_(std::move(where)) {
-    if (!j_.is_object()) throw Error(where_ + ": expected a JSON object");
-  }
-  const json& Get(const std::string& key) const {
-    auto it = j_.find(key);
-    if (it == j_.end()) throw Error(where_ + ": missing key '" + key + "'");
-    return *it;
-  }
-  std::string String(const std::string& key) const {
-    const json& v = Get(key);
-    if (!v.is_string()) throw Error(where_ + ": key '" + key + "': expected a string");
-    return v.get<std::string>();
-  }
-  std::int64_t Integer(const std::string& key, std::int64_t lo) const {
-    const json& v = Get(key);
-    const bool too_big = v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX);
-    if (!v.is_number_integer() || too_big || v.get<std::int64_t>() < lo) {
-      throw Error(where_ + ": key '" + key + "': expected an integer >= " + std::to_string(lo));
-    }
-    return v.get<std::int64_t>();
-  }
-  double Number(const std::string& key) const {
-    const json& v = Get(key);
-    if (!v.is_number() || !std::isfinite(v.get<double>())) {
-      throw Error(where_ + ": key '" + key + "': expected a finite number");
-    }
-    return v.get<double>();
-  }
-  bool Boolean(const std::string& key) const {
-    const json& v = Get(key);
-    if (!v.is_boolean()) throw Error(where_ + ": key '" + key + "': expected true or false");
-    return v.get<bool>();
-  }
-  const std::string& where() const { return where_; }
-
- private:
-  const json& j_;
-  std::string where_;
-};
-
-double ParseCell(const std::string& cell, const std::string& where) {
-  size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(cell, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != cell.size() || !std::isfinite(v)) {
-    throw Error(where + ": expected a finite number, got \"" + cell + "\"");
-  }
-  return v;
-}
-
-// A whole number in [lo, hi] written as digits (with an optional '-'): "12.5", "1e30" (which
-// would overflow int64) and "12abc" are refused.
-std::int64_t ParseIntegerCell(const std::string& cell, const std::string& where, std::int64_t lo,
-                              std::int64_t hi) {
-  std::int64_t v = 0;
-  const char* end = cell.data() + cell.size();
-  const auto [ptr, ec] = std::from_chars(cell.data(), end, v);
-  if (cell.empty() || ec != std::errc() || ptr != end || v < lo || v > hi) {
-    throw Error(where + ": expected a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                "], got \"" + cell + "\"");
-  }
-  return v;
-}
-
-// Environment steps of any run: far beyond any training, far below int64 overflow.
-constexpr std::int64_t kMaxSteps = 1'000'000'000'000;
-
-// A CSV file with a header line: the header's cells and each non-empty record's cells with its
-// "FILE:LINE" for messages. Every record must have as many cells as the header.
-struct CsvRows {
-  std::vector<std::string> header;
-  std::vector<std::pair<std::string, std::vector<std::string>>> rows;  // (where, cells)
-
-  std::optional<size_t> Column(const std::string& name) const {
-    auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) return std::nullopt;
-    return static_cast<size_t>(it - header.begin());
-  }
-};
-
-CsvRows ReadCsvRows(const fs::path& path) {
-  const std::string text = ReadFile(path);
-  // Every writer ends each row with a newline: a last line without one is a cut-off write, whose
-  // last number may be short ("-0.52" of "-0.5213").
-  if (!text.empty() && text.back() != '\n') {
-    const size_t lines = static_cast<size_t>(std::count(text.begin(), text.end(), '\n')) + 1;
-    throw Error(path.string() + ":" + std::to_string(lines) +
-                ": the last line does not end with a newline (a truncated file?)");
-  }
-  std::istringstream in(text);
-  std::string line;
-  if (!std::getline(in, line)) throw Error(path.string() + ":1: empty file, expected a header");
-  CsvRows csv;
-  csv.header = SplitCsvLine(line);
-  for (int number = 2; std::getline(in, line); ++number) {
-    if (line.empty() || line == "\r") continue;
-    std::vector<std::string> cells = SplitCsvLine(line);
-    std::string where = path.string() + ":" + std::to_string(number);
-    if (cells.size() != csv.header.size()) {
-      throw Error(where + ": expected " + std::to_string(csv.header.size()) + " cells, got " +
-                  std::to_string(cells.size()));
-    }
-    csv.rows.emplace_back(std::move(where), std::move(cells));
-  }
-  return csv;
-}
 
 std::vector<EpisodeRecord> ReadEpisodes(const fs::path& path, std::int64_t max_length) {
   const CsvRows csv = ReadCsvRows(path);
@@ -178,9 +36,9 @@ std::vector<EpisodeRecord> ReadEpisodes(const fs::path& path, std::int64_t max_l
   std::vector<EpisodeRecord> rows;
   for (const auto& [where, cells] : csv.rows) {
     EpisodeRecord r;
-    r.step = ParseIntegerCell(cells[c_step], where + ": column 'step'", 1, kMaxSteps);
-    r.length = ParseIntegerCell(cells[c_length], where + ": column 'length'", 1, kMaxSteps);
-    r.extrinsic = ParseCell(cells[c_extrinsic], where + ": column 'reward_extrinsic'");
+    r.step = ParseCsvInteger(cells[c_step], where + ": column 'step'", 1, kMaxSteps);
+    r.length = ParseCsvInteger(cells[c_length], where + ": column 'length'", 1, kMaxSteps);
+    r.extrinsic = ParseCsvNumber(cells[c_extrinsic], where + ": column 'reward_extrinsic'");
     if (r.length > max_length) {
       throw Error(where + ": column 'length': expected an integer in [1, " + std::to_string(max_length) +
                   "] (the longest episode: the manifest's max_episode_steps, else the scene's task.max_steps or the report's --episode-steps)");
@@ -213,13 +71,13 @@ std::vector<UpdateRecord> ReadUpdates(const fs::path& path) {
   std::vector<UpdateRecord> rows;
   for (const auto& [where, cells] : csv.rows) {
     UpdateRecord r;
-    r.step = ParseIntegerCell(cells[*c_step], where + ": column 'step'", 0, kMaxSteps);
+    r.step = ParseCsvInteger(cells[*c_step], where + ": column 'step'", 0, kMaxSteps);
     if (!rows.empty() && r.step < rows.back().step) {
       throw Error(where + ": column 'step': decreases (rows must be in training order)");
     }
     auto accuracy = [&](std::optional<size_t> c, const char* name) -> std::optional<double> {
       if (!c || cells[*c].empty()) return std::nullopt;
-      const double v = ParseCell(cells[*c], where + ": column '" + name + "'");
+      const double v = ParseCsvNumber(cells[*c], where + ": column '" + name + "'");
       if (v < 0 || v > 1) throw Error(where + ": column '" + name + "': expected a value in [0, 1]");
       return v;
     };
@@ -239,7 +97,7 @@ std::array<double, 3> Vector3(const json& v, const std::string& where) {
 }
 
 EvaluationRecord ReadEvaluation(const fs::path& path, const SceneOutline& outline) {
-  const json j = ParseJsonFile(path);
+  const json j = LoadJsonFile(path);
   const JsonReader r(j, path.string());
   EvaluationRecord e;
   e.backend = CheckName(r.String("backend"), path.string() + ": key 'backend'");
@@ -291,11 +149,11 @@ EvaluationRecord ReadEvaluation(const fs::path& path, const SceneOutline& outlin
 
 // Sums each training session's span in timing.csv (see RunRecord::active_seconds).
 void ReadTiming(const fs::path& path, RunRecord* run) {
-  std::istringstream in(ReadFile(path));
-  std::string line;
-  if (!std::getline(in, line) || line != "unix_time_s,step,event") {
+  CsvReader in(ReadFile(path), path.string());
+  if (!in.Next() || in.line() != 1 || in.text() != "unix_time_s,step,event") {
     throw Error(path.string() + ":1: expected the header unix_time_s,step,event");
   }
+  in.SetColumnNames(in.fields());
   double seconds = 0, t0 = 0, t_last = 0;
   std::int64_t steps = 0, s0 = 0, s_last = 0;
   bool open = false, from_zero = false, ended = false;
@@ -303,16 +161,17 @@ void ReadTiming(const fs::path& path, RunRecord* run) {
     if (open) seconds += t_last - t0, steps += s_last - s0;
     open = false;
   };
-  for (int number = 2; std::getline(in, line); ++number) {
-    if (line.empty()) continue;
-    const std::string where = path.string() + ":" + std::to_string(number);
-    const std::vector<std::string> cells = SplitCsvLine(line);
-    if (cells.size() != 3) throw Error(where + ": expected 3 cells, got " + std::to_string(cells.size()));
-    const double t = ParseCell(cells[0], where + ": column 'unix_time_s'");
-    const std::int64_t step = ParseIntegerCell(cells[1], where + ": column 'step'", 0, kMaxSteps);
+  bool first = true;
+  while (in.Next()) {
+    if (in.comment()) in.Fail("expected a record, got a comment line (this file has none)");
+    in.ExpectFields(3);
+    const std::string where = in.Where();
+    const std::vector<std::string>& cells = in.fields();
+    const double t = in.Number(0);
+    const std::int64_t step = in.Integer(1, 0, kMaxSteps);
     if (cells[2] == "start") {
       close();
-      if (number == 2) from_zero = step == 0;
+      if (first) from_zero = step == 0;
       ended = false;
       open = true;
       t0 = t_last = t;
@@ -326,6 +185,7 @@ void ReadTiming(const fs::path& path, RunRecord* run) {
     } else {
       throw Error(where + ": column 'event': expected start, checkpoint or end, got \"" + cells[2] + "\"");
     }
+    first = false;
   }
   close();
   run->active_seconds = seconds;
@@ -338,22 +198,20 @@ void ReadTiming(const fs::path& path, RunRecord* run) {
 PolicyFieldRecord ReadPolicyField(const fs::path& path) {
   PolicyFieldRecord f;
   f.csv = ReadFile(path);
-  std::istringstream in(f.csv);
-  std::string line;
+  CsvReader in(f.csv, path.string());
   const std::string header = "x_mm,y_mm,z_mm,grasped,dx_mm,dy_mm,dz_mm,entropy,cos_to_goal";
-  if (!std::getline(in, line) || line != header) {
+  if (!in.Next() || in.line() != 1 || in.text() != header) {
     throw Error(path.string() + ":1: expected the header " + header);
   }
+  in.SetColumnNames(in.fields());
   int points[2] = {0, 0}, toward[2] = {0, 0};
-  for (int number = 2; std::getline(in, line); ++number) {
-    if (line.empty()) continue;
-    const std::string where = path.string() + ":" + std::to_string(number);
-    const std::vector<std::string> cells = SplitCsvLine(line);
-    if (cells.size() != 9) {
-      throw Error(where + ": expected 9 cells, got " + std::to_string(cells.size()));
-    }
+  while (in.Next()) {
+    if (in.comment()) in.Fail("expected a record, got a comment line (this file has none)");
+    in.ExpectFields(9);
+    const std::string where = in.Where();
+    const std::vector<std::string>& cells = in.fields();
     double v[8];
-    for (int i = 0; i < 8; ++i) v[i] = ParseCell(cells[i], where + ": column " + std::to_string(i + 1));
+    for (int i = 0; i < 8; ++i) v[i] = in.Number(i);
     const bool first = points[0] + points[1] == 0;
     f.x_min_mm = first ? v[0] : std::min(f.x_min_mm, v[0]);
     f.x_max_mm = first ? v[0] : std::max(f.x_max_mm, v[0]);
@@ -364,7 +222,7 @@ PolicyFieldRecord ReadPolicyField(const fs::path& path) {
     const int panel = g == "1";
     ++points[panel];
     if (!cells[8].empty()) {
-      const double c = ParseCell(cells[8], where + ": column 'cos_to_goal'");
+      const double c = ParseCsvNumber(cells[8], where + ": column 'cos_to_goal'");
       if (c < -1 - 1e-9 || c > 1 + 1e-9) throw Error(where + ": column 'cos_to_goal': expected [-1, 1]");
       if (c > 0.5) ++toward[panel];
     }
@@ -377,68 +235,6 @@ PolicyFieldRecord ReadPolicyField(const fs::path& path) {
   f.open_toward_goal = static_cast<double>(toward[0]) / points[0];
   f.grasped_toward_goal = static_cast<double>(toward[1]) / points[1];
   return f;
-}
-
-SceneOutline LoadSceneOutline(const fs::path& scene_file) {
-  const YamlMap scene = YamlMap::LoadFile(scene_file);
-  SceneOutline o;
-  const YamlMap fat = scene.Map("fat");
-  o.fat_x_mm = Range(fat, "x_range_mm");
-  o.fat_y_mm = Range(fat, "y_range_mm");
-  o.attachment = fat.String("attachment");
-  if (o.attachment != "x_min" && o.attachment != "x_max" && o.attachment != "y_min" &&
-      o.attachment != "y_max") {
-    throw Error(fat.Where("attachment") + ": expected x_min, x_max, y_min or y_max");
-  }
-  const YamlMap grid = scene.Map("evaluation_grid");
-  o.grid_x_mm = Range(grid, "x_range_mm");
-  o.grid_y_mm = Range(grid, "y_range_mm");
-  o.nx = grid.Integer("nx", 1, 100);
-  o.ny = grid.Integer("ny", 1, 100);
-  if (auto v = scene.OptionalMap("validation_grid")) {
-    o.has_validation_grid = true;
-    o.validation_x_mm = Range(*v, "x_range_mm");
-    o.validation_y_mm = Range(*v, "y_range_mm");
-    o.validation_nx = v->Integer("nx", 1, 100);
-    o.validation_ny = v->Integer("ny", 1, 100);
-  }
-  auto vector3 = [](const YamlMap& m, const std::string& key) {
-    const std::vector<double> v = m.Numbers(key);
-    if (v.size() != 3) throw Error(m.Where(key) + ": expected [x, y, z]");
-    return std::array<double, 3>{v[0], v[1], v[2]};
-  };
-  const YamlMap kidney = scene.Map("kidney"), tumour = scene.Map("tumour");
-  o.kidney_centre_mm = vector3(kidney, "centre_mm");
-  o.kidney_semi_axes_mm = vector3(kidney, "semi_axes_mm");
-  o.tumour_centre_mm = vector3(tumour, "centre_mm");
-  o.tumour_radius_mm = tumour.Number("radius_mm");
-  o.target_mm = vector3(scene, "target_mm");
-  o.max_episode_steps = scene.Map("task").Integer("max_steps", 1, 1000000000);
-  return o;
-}
-
-double ParseUtcTime(const std::string& text, const std::string& where) {
-  std::tm tm{};
-  char z = 0;
-  int n = std::sscanf(text.c_str(), "%4d-%2d-%2dT%2d:%2d:%2d%c", &tm.tm_year, &tm.tm_mon,
-                      &tm.tm_mday, &tm.tm_hour, &tm.tm_min, &tm.tm_sec, &z);
-  if (n != 7 || z != 'Z') {
-    throw Error(where + ": expected a UTC time like 2026-01-31T12:00:00Z, got \"" + text + "\"");
-  }
-  // timegm would normalise 2026-02-30 to March 2nd: every field is checked by a round trip.
-  const std::tm given = tm;
-  tm.tm_year -= 1900;
-  tm.tm_mon -= 1;
-  const std::time_t t = timegm(&tm);
-  std::tm back{};
-  gmtime_r(&t, &back);
-  if (given.tm_year < 1970 || given.tm_year > 9999 || back.tm_year + 1900 != given.tm_year ||
-      back.tm_mon + 1 != given.tm_mon || back.tm_mday != given.tm_mday || back.tm_hour != given.tm_hour ||
-      back.tm_min != given.tm_min || back.tm_sec != given.tm_sec || given.tm_sec > 59) {
-    throw Error(where + ": \"" + text + "\" is not a valid date and time (expected 1970..9999, "
-                "months 01-12, days of the month, hours 00-23, minutes and seconds 00-59)");
-  }
-  return static_cast<double>(t);
 }
 
 double RunRecord::NormalisedReward(const EpisodeRecord& e) const {
@@ -457,7 +253,7 @@ RunRecord LoadRun(const fs::path& dir, const SceneOutline& outline) {
   run.dir = dir;
   run.name = CheckName(dir.filename().string(), dir.string() + ": run folder name");
   const fs::path manifest_path = dir / "manifest.json";
-  const json manifest = ParseJsonFile(manifest_path);
+  const json manifest = LoadJsonFile(manifest_path);
   const JsonReader m(manifest, manifest_path.string());
   if (m.String("task") != "retraction") {
     throw Error(manifest_path.string() + ": key 'task': expected \"retraction\"");

@@ -130,18 +130,14 @@ std::string ToHtml(const Table& t) {
 
 Table ParseCsv(const std::string& text, const std::string& source) {
   Table t;
-  std::istringstream in(text);
-  std::string line;
-  if (!std::getline(in, line)) throw Error(source + ":1: empty, expected a header line");
-  t.columns = SplitCsvLine(line);
-  for (int number = 2; std::getline(in, line); ++number) {
-    std::vector<std::string> cells = SplitCsvLine(line);
-    if (cells.size() != t.columns.size()) {
-      throw Error(source + ":" + std::to_string(number) + ": expected " +
-                  std::to_string(t.columns.size()) + " cells, got " +
-                  std::to_string(cells.size()));
-    }
-    t.rows.push_back(std::move(cells));
+  CsvReader in(text, source);
+  if (!in.Next()) throw Error(source + ":1: empty, expected a header line");
+  if (in.comment()) in.Fail("expected the header, got a comment line");
+  t.columns = in.fields();
+  while (in.Next()) {
+    if (in.comment()) in.Fail("expected a record, got a comment line (a table has none)");
+    in.ExpectFields(t.columns.size());
+    t.rows.push_back(in.fields());
   }
   return t;
 }

@@ -21,6 +21,8 @@
 #include "retractbench/algorithms/classic_control.h"
 #include "retractbench/algorithms/policy.h"
 #include "retractbench/algorithms/train.h"
+#include "retractbench/common/atomic_file.h"
+#include "retractbench/common/csv.h"
 #include "retractbench/common/error.h"
 
 namespace fs = std::filesystem;
@@ -40,27 +42,24 @@ std::map<std::string, std::string> ParseFlags(int argc, char** argv) {
 
 std::vector<std::uint64_t> Seeds(const std::string& s) {
   std::vector<std::uint64_t> v;
-  std::stringstream ss(s);
-  std::string x;
-  while (std::getline(ss, x, ',')) v.push_back(std::stoull(x));
+  for (const std::string& x : rb::SplitCsvRecord(s, "--seeds"))
+    v.push_back(static_cast<std::uint64_t>(rb::ParseCsvInteger(x, "--seeds", 0, INT64_MAX)));
   return v;
 }
 
 // Best rolling mean over 20 episodes, and the step where the target was first reached.
 json Summarize(const fs::path& run_dir, double target) {
-  std::ifstream in(run_dir / "episodes.csv");
-  std::string line;
-  std::getline(in, line);
+  const fs::path file = run_dir / "episodes.csv";
+  rb::CsvReader in(rb::ReadFile(file), file.string());
+  if (!in.Next()) in.Fail("empty file, expected the header step,episode,return,...");
+  in.SetColumnNames(in.fields());
+  const size_t columns = in.fields().size();
   std::deque<double> window;
   double best = -1e300, sum = 0;
   long long reached = -1;
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::string step, ep, ret;
-    std::getline(ss, step, ',');
-    std::getline(ss, ep, ',');
-    std::getline(ss, ret, ',');
-    window.push_back(std::stod(ret));
+  while (in.Next()) {
+    in.ExpectFields(columns);
+    window.push_back(in.Number(2));
     sum += window.back();
     if (window.size() > 20) {
       sum -= window.front();
@@ -68,7 +67,7 @@ json Summarize(const fs::path& run_dir, double target) {
     }
     if (window.size() == 20) {
       best = std::max(best, sum / 20);
-      if (reached < 0 && sum / 20 >= target) reached = std::stoll(step);
+      if (reached < 0 && sum / 20 >= target) reached = in.Integer(0, 0, INT64_MAX);
     }
   }
   return {{"best_mean20", best}, {"target", target}, {"reached_at_step", reached},

@@ -4,6 +4,7 @@
 
 #include "commands/commands.h"
 #include "retractbench/common/atomic_file.h"
+#include "retractbench/common/csv.h"
 #include "retractbench/common/error.h"
 #include "retractbench/render/images.h"
 #include "retractbench/suite/episode.h"
@@ -14,19 +15,14 @@
 namespace rb {
 
 Eigen::Vector3d ParseMillimetres(const std::string& text, const std::string& option) {
-  std::stringstream ss(text);
-  std::string part;
+  const std::string expected = option + ": expected x,y,z in mm (three numbers), got \"" + text + "\"";
   std::vector<double> v;
-  while (std::getline(ss, part, ',')) {
-    try {
-      size_t used = 0;
-      v.push_back(std::stod(part, &used));
-      if (used != part.size()) throw std::invalid_argument(part);
-    } catch (const std::exception&) {
-      throw Error(option + ": expected x,y,z in mm (three numbers), got \"" + text + "\"");
-    }
+  try {
+    for (const std::string& part : SplitCsvRecord(text, option)) v.push_back(ParseCsvNumber(part, option));
+  } catch (const Error&) {
+    throw Error(expected);
   }
-  if (v.size() != 3) throw Error(option + ": expected x,y,z in mm (three numbers), got \"" + text + "\"");
+  if (v.size() != 3) throw Error(expected);
   return Eigen::Vector3d(v[0], v[1], v[2]) * 1e-3;
 }
 

@@ -4,6 +4,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "retractbench/common/csv.h"
+#include "retractbench/common/error.h"
 #include "retractbench/runner/executor.h"
 #include "retractbench/runner/job.h"
 
@@ -19,20 +21,24 @@ struct CsvTail {
 CsvTail ReadTail(const std::filesystem::path& file) {
   CsvTail t;
   std::ifstream in(file);
-  std::string line;
-  std::getline(in, line);  // header
+  std::ostringstream text;
+  text << in.rdbuf();
+  CsvReader csv(text.str(), file.string());
   std::deque<double> last;
-  while (std::getline(in, line)) {
-    std::istringstream ss(line);
-    std::string step, episode, ret;
-    if (!std::getline(ss, step, ',') || !std::getline(ss, episode, ',') || !std::getline(ss, ret, ',')) continue;
-    try {
-      t.step = std::stoll(step);
-      last.push_back(std::stod(ret));
-    } catch (const std::exception&) {
-      continue;  // a row being written
+  try {
+    if (!csv.Next()) return t;  // header (or nothing written yet)
+    while (csv.Next()) {
+      if (csv.fields().size() < 3) continue;  // a row being written
+      try {
+        t.step = csv.Integer(0, 0, INT64_MAX);
+        last.push_back(csv.Number(2));
+      } catch (const Error&) {
+        continue;  // a row being written
+      }
+      if (last.size() > 20) last.pop_front();
     }
-    if (last.size() > 20) last.pop_front();
+  } catch (const Error&) {
+    // A row being written can cut a quoted field: the rows before it still count.
   }
   if (!last.empty()) {
     double sum = 0;

@@ -101,9 +101,9 @@ TEST(DemoFileTest, RefusesMalformedRowsWithFileAndLine) {
   const std::string at = "bad.csv:" + std::to_string(row) + ":";
 
   EXPECT_NE(RefusedWith(WithLine(text, row, line + ",0")).find(at + " expected 19"), std::string::npos);
-  EXPECT_NE(RefusedWith(WithLine(text, row, WithColumn(line, 4, "abc"))).find(at + " column 5 (p_z)"),
+  EXPECT_NE(RefusedWith(WithLine(text, row, WithColumn(line, 4, "abc"))).find(at + " column 'p_z': expected a finite number"),
             std::string::npos);
-  EXPECT_NE(RefusedWith(WithLine(text, row, WithColumn(line, 14, "2"))).find(at + " column 15 (a_x)"),
+  EXPECT_NE(RefusedWith(WithLine(text, row, WithColumn(line, 14, "2"))).find(at + " column 'a_x': expected a whole number in [-1, 1]"),
             std::string::npos);
   EXPECT_NE(RefusedWith(WithLine(text, row, WithColumn(line, 15, "0.5"))).find(at), std::string::npos);
   EXPECT_NE(RefusedWith(WithLine(text, row, WithColumn(line, 18, "1"))).find("not its episode's last"),

@@ -128,11 +128,11 @@ TEST(Runs, MalformedPolicyFieldIsRefusedWithTheLine) {
             std::string::npos);
   EXPECT_NE(error_with("\n-30,0,20,0,", "\n-30,0,20,2,").find("policy_field.csv:2: column 'grasped'"),
             std::string::npos);
-  EXPECT_NE(error_with("\n-30,0,20,0,", "\n-30,0,x,0,").find("policy_field.csv:2: column 3"),
+  EXPECT_NE(error_with("\n-30,0,20,0,", "\n-30,0,x,0,").find("policy_field.csv:2: column 'z_mm': expected a finite number"),
             std::string::npos);
   EXPECT_NE(error_with(",1.5,1\n", ",1.5,1.5\n").find("column 'cos_to_goal': expected [-1, 1]"),
             std::string::npos);
-  EXPECT_NE(error_with(",1.5,1\n", ",1.5\n").find("expected 9 cells"), std::string::npos);
+  EXPECT_NE(error_with(",1.5,1\n", ",1.5\n").find("expected 9 columns"), std::string::npos);
   // A file that lost its closed-gripper half.
   WriteFileAtomic(f, good.substr(0, good.find("\n-30,0,20,1,") + 1));
   EXPECT_NE(ErrorOf(d.path()).find("the same, non-zero number of rows"), std::string::npos);

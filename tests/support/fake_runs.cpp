@@ -9,9 +9,9 @@
 
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
+#include "retractbench/common/random.h"
 #include "retractbench/reports/csv.h"
 #include "retractbench/reports/runs.h"
-#include "retractbench/common/random.h"
 
 namespace rb {
 namespace fs = std::filesystem;

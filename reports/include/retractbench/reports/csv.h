@@ -1,16 +1,11 @@
 #pragma once
-// The little CSV the reports need: RFC 4180 quoting on write, the same on read, and numbers
-// printed the same way on every platform (the report must be byte-identical across reruns).
+// Numbers printed the same way on every platform (the report must be byte-identical across
+// reruns); reading and quoting CSV is common/csv.h.
 #include <string>
-#include <vector>
+
+#include "retractbench/common/csv.h"
 
 namespace rb {
-
-// Splits one CSV record; quoted fields may hold commas and doubled quotes (not newlines).
-std::vector<std::string> SplitCsvLine(const std::string& line);
-// Quotes a field if it holds a comma, a quote or a newline.
-std::string CsvField(const std::string& field);
-std::string CsvLine(const std::vector<std::string>& fields);
 
 // %.*g in the C locale; NaN prints as "" (an empty cell reads as missing in every tool, and
 // gnuplot skips it).

@@ -13,6 +13,8 @@
 
 namespace rb {
 
+struct Scene;
+
 // What the report needs of the scene: the fat outline and the evaluation grid (millimetres).
 struct SceneOutline {
   std::array<double, 2> fat_x_mm{-25, 45}, fat_y_mm{-30, 30};
@@ -35,8 +37,8 @@ struct SceneOutline {
   // This outline with the validation grid as its grid (for reading validation files).
   SceneOutline ValidationOutline() const;
 };
-// Reads the `fat:`, `evaluation_grid:`, `validation_grid:` (optional), `kidney:`, `tumour:`,
-// `target_mm` and `task: max_steps` keys of a scene file (other keys are ignored).
+// The outline of a scene read by LoadScene (backends/scene.h: the whole file is validated).
+SceneOutline OutlineOf(const Scene& scene);
 SceneOutline LoadSceneOutline(const std::filesystem::path& scene_file);
 
 struct EpisodeRecord {
