@@ -6,6 +6,7 @@
 #include "retractbench/common/error.h"
 #include "splitmix64.h"
 #include "retractbench/common/validate.h"
+#include "retractbench/common/random.h"
 
 namespace rb {
 

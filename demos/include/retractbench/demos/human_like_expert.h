@@ -13,6 +13,7 @@
 
 #include "retractbench/demos/portable_random.h"
 #include "retractbench/task/policies.h"
+#include "retractbench/common/random.h"
 
 namespace rb {
 
@@ -66,7 +67,7 @@ class HumanLikeExpert final : public TaskPolicy {
   void AdvanceHand(const RetractionTask& task);
 
   HumanLikeExpertOptions options_;
-  demos_detail::PortableRandom rng_;
+  Rng rng_{MixSeed(0)};
   ExpertPolicy fallback_;
   std::vector<Path> paths_;
   std::size_t current_ = 0;

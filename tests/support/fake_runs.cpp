@@ -1,4 +1,4 @@
-#include "retractbench/reports/fake_runs.h"
+#include "retractbench/testing/fake_runs.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,6 +9,7 @@
 
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
+#include "retractbench/common/random.h"
 #include "retractbench/reports/csv.h"
 #include "retractbench/reports/runs.h"
 #include "splitmix64.h"
