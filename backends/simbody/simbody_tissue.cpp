@@ -51,11 +51,13 @@ std::vector<ParameterSpec> SimbodyParameterSpecs() {
       {"step_s", "s", 1e-3, 0.1, 1.0 / 240, false, false, "simulated time per environment step"},
       {"substeps", "1", 1, 400, 18, false, true,
        "integration steps per environment step (fixed-step integrators)"},
-      {"integrator", "1", 0, 3, 0, false, true,
-       "0: semi-explicit Euler, udot = F/m from the Dynamics stage (fastest); "
+      {"integrator", "1", 0, 4, 0, false, true,
+       "0: semi-explicit Euler, udot = F/m with F evaluated by the force subsystem on the "
+       "State's q and u, no realisation (fastest; the same bits as 4); "
        "1: semi-explicit Euler, udot from realize(Acceleration); "
        "2: SimTK::SemiExplicitEulerIntegrator (fixed step); "
-       "3: SimTK::SemiExplicitEuler2Integrator (error-controlled, uses accuracy)"},
+       "3: SimTK::SemiExplicitEuler2Integrator (error-controlled, uses accuracy); "
+       "4: semi-explicit Euler, udot = F/m read from realize(Dynamics)"},
       {"accuracy", "1", 1e-6, 1, 1e-2, false, false, "relative accuracy of integrator 3"},
       {"settle_tolerance", "N", 1e-10, 1e-4, 1e-6, false, false,
        "LocalEnergyMinimizer convergence tolerance (its finest rung)"},
@@ -382,7 +384,7 @@ class SimbodyTissue final : public TissueBackend {
 
   // Advances state_ by one environment step with the chosen integrator.
   void Advance() {
-    if (integrator_ >= 2) {
+    if (integrator_ == 2 || integrator_ == 3) {
       // Starting the integrator afresh every step makes the result a function of the state
       // alone, so Save/Restore and repeat runs are bit-identical even for integrator 3, whose
       // step size would otherwise carry history.
@@ -397,8 +399,27 @@ class SimbodyTissue final : public TissueBackend {
     // initialisation, projection, event and interpolation bookkeeping.
     const int nu = state_.getNU();
     udot_.resize(nu);
+    if (integrator_ == 0) {
+      // Integrator 4 without Simbody's realisation. For lone Translation particles on Ground its
+      // Position, Velocity and Dynamics stages compute identity kinematics, zero the force arrays
+      // and let the force subsystem add into them: ~390 k of a substep's ~580 k instructions
+      // (docs/PERFORMANCE.md), for nothing the step uses. This calls the same AddForces on the
+      // same q and u into a zeroed array, so the result is bit-identical to 4 (a test checks).
+      // updQ() and updU() invalidate every cache entry at Position and above, as each substep's
+      // writes did before, so a later realisation recomputes from these q and u.
+      double* u = Data(state_.updU());
+      double* q = Data(state_.updQ());
+      const double* inv_m = model_.inv_mass.data();
+      for (int s = 0; s < substeps_; ++s) {
+        std::fill(udot_.begin(), udot_.end(), 0.0);
+        sheet_.AddForces(q, u, udot_.data());
+        for (int k = 0; k < nu; ++k) u[k] += h_ * (udot_[k] * inv_m[k]);
+        for (int k = 0; k < nu; ++k) q[k] += h_ * u[k];
+      }
+      return;
+    }
     for (int s = 0; s < substeps_; ++s) {
-      if (integrator_ == 0) {
+      if (integrator_ == 4) {
         // Each particle's mass matrix is m*I, so udot = F/m exactly: read the forces at the
         // Dynamics stage and skip the Acceleration stage, whose articulated-body inertias and
         // two tree sweeps cost a third of a substep and only re-derive F/m for lone particles.
@@ -468,7 +489,7 @@ class SimbodyTissue final : public TissueBackend {
   SheetForceSubsystem forces_;
   SimTK::State state_;
   std::unique_ptr<SimTK::Integrator> integ_;  // integrators 2 and 3 only
-  std::vector<double> udot_;                  // scratch of integrators 0 and 1
+  std::vector<double> udot_;                  // scratch of integrators 0, 1 and 4
 
   std::vector<int> grasped_;
   std::vector<Eigen::Vector3d> offsets_;
