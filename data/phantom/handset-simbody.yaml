@@ -21,7 +21,7 @@ parameters:
   nodes_y: 21
   step_s: 0.0041666667        # s (1/240, as Bullet)
   substeps: 18               
-  integrator: 0               # semi-explicit Euler, udot = F/m from the Dynamics stage
+  integrator: 0               # semi-explicit Euler, udot = F/m, forces without realising Simbody stages
   accuracy: 0.01
   settle_tolerance: 1.0e-6
   settle_max_s: 1             # s

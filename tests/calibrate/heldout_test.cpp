@@ -1,9 +1,9 @@
-// The calibration holds on phantoms it was not tuned on: the fits committed for phantoms of other
-// stiffnesses (data/phantom/phantom-40kpa-seed2.csv, phantom-120kpa-seed3.csv, made by
-// `retractbench phantom synthesize --youngs-kpa 40 --seed 2` and `--youngs-kpa 120 --seed 3`; the
-// fits in data/calibration/heldout/, each written by `retractbench calibrate` from the hand-set
-// start, command in its provenance) and the shipped fit on the shipped phantom replay under
-// 2.0 mm marker RMSE, and to the RMSE their provenance reports (they were written exactly).
+// The calibration holds on phantoms it was not tuned on, on both backends: the fits committed for
+// phantoms of other stiffnesses (data/phantom/phantom-40kpa-seed2.csv, phantom-120kpa-seed3.csv,
+// made by `retractbench phantom synthesize --youngs-kpa 40 --seed 2` and `--youngs-kpa 120 --seed
+// 3`; the fits in data/calibration/heldout/, each written by `retractbench calibrate` from the
+// hand-set start, command in its provenance) and the shipped fit on the shipped phantom replay
+// under 2.0 mm marker RMSE, and to the RMSE their provenance reports (they were written exactly).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -41,6 +41,12 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Fit{"bullet", "phantom/phantom-v1.csv", "calibration/bullet.yaml"},
                       Fit{"bullet", "phantom/phantom-40kpa-seed2.csv", "calibration/heldout/bullet-40kpa.yaml"},
                       Fit{"bullet", "phantom/phantom-120kpa-seed3.csv", "calibration/heldout/bullet-120kpa.yaml"}));
+
+INSTANTIATE_TEST_SUITE_P(
+    Simbody, HeldOut,
+    ::testing::Values(Fit{"simbody", "phantom/phantom-v1.csv", "calibration/simbody.yaml"},
+                      Fit{"simbody", "phantom/phantom-40kpa-seed2.csv", "calibration/heldout/simbody-40kpa.yaml"},
+                      Fit{"simbody", "phantom/phantom-120kpa-seed3.csv", "calibration/heldout/simbody-120kpa.yaml"}));
 
 }  // namespace
 }  // namespace rb
