@@ -1,6 +1,6 @@
 # Parameters of the simbody tissue backend (see docs/backends.md).
 backend: simbody
-provenance: "retractbench calibrate --backend simbody --measurements data/phantom/phantom-v1.csv (hold 60 steps, occlusion 6.0 mm): marker RMSE 4.91 -> 1.67 mm, 81 grid + 57 compass simulations, 0 LM iterations"
+provenance: "retractbench calibrate --backend simbody --measurements data/phantom/phantom-v1.csv --parameters data/phantom/handset-simbody.yaml (hold 60 steps, occlusion 6.0 mm): marker RMSE 4.91 -> 1.67 mm, 81 grid + 57 compass simulations, 0 LM iterations"
 parameters:
   stretch_stiffness: 52.5    # N/m, [1, 5000], calibrated: spring constant of an interior structural link (membrane stiffness ~ E*t); border links get half
   shear_stiffness: 13.49434472    # N/m, [0, 5000], calibrated: spring constant of the diagonal links
@@ -17,7 +17,7 @@ parameters:
   nodes_y: 21    # 1, [5, 101]: lattice nodes along the flap's y extent
   step_s: 0.0041666667    # s, [0.001, 0.1]: simulated time per environment step
   substeps: 9    # 1, [1, 400]: integration steps per environment step (fixed-step integrators)
-  integrator: 0    # 1, [0, 3]: 0: semi-explicit Euler, udot = F/m from the Dynamics stage (fastest); 1: semi-explicit Euler, udot from realize(Acceleration); 2: SimTK::SemiExplicitEulerIntegrator (fixed step); 3: SimTK::SemiExplicitEuler2Integrator (error-controlled, uses accuracy)
+  integrator: 0    # 1, [0, 4]: 0: semi-explicit Euler, udot = F/m with F evaluated by the force subsystem on the State's q and u, no realisation (fastest; the same bits as 4); 1: semi-explicit Euler, udot from realize(Acceleration); 2: SimTK::SemiExplicitEulerIntegrator (fixed step); 3: SimTK::SemiExplicitEuler2Integrator (error-controlled, uses accuracy); 4: semi-explicit Euler, udot = F/m read from realize(Dynamics)
   accuracy: 0.01    # 1, [1e-06, 1]: relative accuracy of integrator 3
   settle_tolerance: 1e-06    # N, [1e-10, 0.0001]: LocalEnergyMinimizer convergence tolerance (its finest rung)
   settle_max_s: 1    # s, [0, 30]: longest simulated time of the dynamic check after energy minimisation
