@@ -489,7 +489,7 @@ class SimbodyTissue final : public TissueBackend {
   SheetForceSubsystem forces_;
   SimTK::State state_;
   std::unique_ptr<SimTK::Integrator> integ_;  // integrators 2 and 3 only
-  std::vector<double> udot_;                  // scratch of integrators 0, 1 and 4
+  std::vector<double> udot_;                  // scratch: forces (integrator 0), udot (1 and 4)
 
   std::vector<int> grasped_;
   std::vector<Eigen::Vector3d> offsets_;
