@@ -8,9 +8,9 @@
 #include "retractbench/common/error.h"
 #include "retractbench/suite/benchmark.h"
 #include "retractbench/suite/compare_backends.h"
-#include "retractbench/suite/policies.h"
-#include "retractbench/suite/policy_field.h"
-#include "retractbench/suite/retraction_environment.h"
+#include "retractbench/task/policies.h"
+#include "retractbench/task/policy_field.h"
+#include "retractbench/task/retraction_environment.h"
 #include "retractbench/suite/train_benchmark.h"
 
 namespace rb {
