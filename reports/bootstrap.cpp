@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "retractbench/common/error.h"
-#include "splitmix64.h"
 #include "retractbench/common/validate.h"
 #include "retractbench/common/random.h"
 

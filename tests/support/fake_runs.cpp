@@ -12,7 +12,6 @@
 #include "retractbench/common/random.h"
 #include "retractbench/reports/csv.h"
 #include "retractbench/reports/runs.h"
-#include "splitmix64.h"
 #include "retractbench/common/validate.h"
 #include "retractbench/common/names.h"
 

@@ -11,7 +11,6 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "retractbench/demos/portable_random.h"
 #include "retractbench/task/policies.h"
 #include "retractbench/common/random.h"
 
