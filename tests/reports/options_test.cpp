@@ -6,7 +6,7 @@
 
 #include "retractbench/common/error.h"
 #include "retractbench/reports/bootstrap.h"
-#include "retractbench/reports/fake_runs.h"
+#include "retractbench/testing/fake_runs.h"
 #include "retractbench/reports/gnuplot.h"
 #include "retractbench/reports/learning_curves.h"
 #include "retractbench/reports/report.h"
