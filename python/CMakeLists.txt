@@ -12,7 +12,7 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.10 CONFIG REQUIRED)
 
 # The extension is a shared object: the static libraries it links must be position independent.
-set_property(TARGET rb_common rb_backends rb_render rb_algorithms rb_suite
+set_property(TARGET rb_common rb_scene rb_backends rb_render rb_algorithms rb_suite
              PROPERTY POSITION_INDEPENDENT_CODE ON)
 
 set(RB_PY_PACKAGE ${CMAKE_CURRENT_BINARY_DIR}/retractbench)
