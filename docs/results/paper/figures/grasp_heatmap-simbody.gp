@@ -7,7 +7,7 @@
 
 if (!exists("formats")) formats = "svg png pdf"
 if (!exists("out_prefix")) out_prefix = ""
-font = "Helvetica"
+font = 'Helvetica'
 do for [fmt in formats] {
   if (fmt eq "svg") {
     set terminal svg size 1350,572 font font.",12" linewidth 1.2 background "white"
@@ -18,31 +18,31 @@ do for [fmt in formats] {
       set terminal pdfcairo size 10.5in,4.4in font font.",9" linewidth 1
     }
   }
-  set output out_prefix."grasp_heatmap-simbody.".fmt
+  set output out_prefix.'grasp_heatmap-simbody.'.fmt
   reset
   set datafile separator ","
   set datafile missing ""
-  set multiplot layout 1,2 title "Grasp distance to the tumour by start position, simbody"
+  set multiplot layout 1,2 title 'Grasp distance to the tumour by start position, simbody'
   set size ratio -1
   set xrange [-30.8333:50.8333]
   set yrange [-35:35]
   set xlabel "x (mm)"
   set ylabel "y (mm)"
   set cbrange [0:40]
-  set cblabel "grasp to tumour (mm)"
+  set cblabel 'grasp to tumour (mm)'
   set palette defined (0 "#fde725", 0.25 "#5ec962", 0.5 "#21918c", 0.75 "#3b528b", 1 "#440154")
   set tics out
   # The fat boundary (dashed) and its attachment (solid), from the scene file.
   set object 1 rectangle from -25,-30 to 45,30 front fillstyle empty border lc rgb "red" dashtype 2 linewidth 2
   set arrow 1 from -25,-30 to -25,30 nohead front lc rgb "red" dashtype 1 linewidth 4
-  set title "(a) PPO"
-  plot "grasp_heatmap-simbody-ppo.csv" skip 1 using 3:4:9 with image notitle, \
-       "grasp_heatmap-simbody-ppo.csv" skip 1 using 3:4:($9 > 16 ? sprintf("%.0f", $9) : "") with labels left offset 0.3,-0.6 font ",8" tc rgb "white" notitle, \
-       "grasp_heatmap-simbody-ppo.csv" skip 1 using 3:4:($9 > 16 ? "" : sprintf("%.0f", $9)) with labels left offset 0.3,-0.6 font ",8" tc rgb "black" notitle
-  set title "(b) GAIL"
-  plot "grasp_heatmap-simbody-gail.csv" skip 1 using 3:4:9 with image notitle, \
-       "grasp_heatmap-simbody-gail.csv" skip 1 using 3:4:($9 > 16 ? sprintf("%.0f", $9) : "") with labels left offset 0.3,-0.6 font ",8" tc rgb "white" notitle, \
-       "grasp_heatmap-simbody-gail.csv" skip 1 using 3:4:($9 > 16 ? "" : sprintf("%.0f", $9)) with labels left offset 0.3,-0.6 font ",8" tc rgb "black" notitle
+  set title '(a) PPO'
+  plot 'grasp_heatmap-simbody-ppo.csv' skip 1 using 3:4:9 with image notitle, \
+       'grasp_heatmap-simbody-ppo.csv' skip 1 using 3:4:($9 > 16 ? sprintf("%.0f", $9) : "") with labels left offset 0.3,-0.6 font ",8" tc rgb "white" notitle, \
+       'grasp_heatmap-simbody-ppo.csv' skip 1 using 3:4:($9 > 16 ? "" : sprintf("%.0f", $9)) with labels left offset 0.3,-0.6 font ",8" tc rgb "black" notitle
+  set title '(b) GAIL'
+  plot 'grasp_heatmap-simbody-gail.csv' skip 1 using 3:4:9 with image notitle, \
+       'grasp_heatmap-simbody-gail.csv' skip 1 using 3:4:($9 > 16 ? sprintf("%.0f", $9) : "") with labels left offset 0.3,-0.6 font ",8" tc rgb "white" notitle, \
+       'grasp_heatmap-simbody-gail.csv' skip 1 using 3:4:($9 > 16 ? "" : sprintf("%.0f", $9)) with labels left offset 0.3,-0.6 font ",8" tc rgb "black" notitle
   unset multiplot
   set output
 }

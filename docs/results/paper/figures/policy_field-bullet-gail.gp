@@ -7,7 +7,7 @@
 
 if (!exists("formats")) formats = "svg png pdf"
 if (!exists("out_prefix")) out_prefix = ""
-font = "Helvetica"
+font = 'Helvetica'
 do for [fmt in formats] {
   if (fmt eq "svg") {
     set terminal svg size 1440,520 font font.",12" linewidth 1.2 background "white"
@@ -18,11 +18,11 @@ do for [fmt in formats] {
       set terminal pdfcairo size 11.2in,4in font font.",9" linewidth 1
     }
   }
-  set output out_prefix."policy_field-bullet-gail.".fmt
+  set output out_prefix.'policy_field-bullet-gail.'.fmt
   reset
   set datafile separator ","
   set datafile missing ""
-  set multiplot layout 1,2 title "Policy field, bullet-gail-seed0 (y = 0 mm)"
+  set multiplot layout 1,2 title 'Policy field, bullet-gail-seed0 (y = 0 mm)'
   set size ratio -1
   set xrange [-32:52]
   set yrange [18:72]
@@ -36,10 +36,10 @@ do for [fmt in formats] {
   set object 2 circle center 15,26 size 7 front fillstyle empty border lc rgb "#1a9641" linewidth 2
   set label 1 "q" at 15,26 center front
   set label 2 "p_T" at -20,65 point pt 7 ps 1 offset 0.6,0.6 front
-  set title "(a) gripper open: approach"
-  plot "policy_field-bullet-gail.csv" skip 1 using ($4 == 0 ? $1 : 1/0):3:(4*$5):(4*$7):9 with vectors head size 0.8,20 filled lc palette notitle
-  set title "(b) gripper closed: retraction"
-  plot "policy_field-bullet-gail.csv" skip 1 using ($4 == 1 ? $1 : 1/0):3:(4*$5):(4*$7):9 with vectors head size 0.8,20 filled lc palette notitle
+  set title '(a) gripper open: approach'
+  plot 'policy_field-bullet-gail.csv' skip 1 using ($4 == 0 ? $1 : 1/0):3:(4*$5):(4*$7):9 with vectors head size 0.8,20 filled lc palette notitle
+  set title '(b) gripper closed: retraction'
+  plot 'policy_field-bullet-gail.csv' skip 1 using ($4 == 1 ? $1 : 1/0):3:(4*$5):(4*$7):9 with vectors head size 0.8,20 filled lc palette notitle
   unset multiplot
   set output
 }
