@@ -1,6 +1,7 @@
 rb_add_test(runner_tests SOURCES suite_config_test.cpp evaluation_seeds_test.cpp LIBS rb_runner)
 
-# The Slurm executor on a real cluster (ci/slurm-up.sh starts one; .ci/run does).
+# The Slurm executor on a real cluster (ci/slurm-up.sh starts one; .ci/run does): variants,
+# cancelled and resubmitted, match the local executor.
 add_test(NAME slurm_executor_matches_local
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_executor_test.sh $<TARGET_FILE:retractbench>
                  ${PROJECT_SOURCE_DIR})
