@@ -13,21 +13,12 @@
 #include "retractbench/algorithms/train.h"
 #include "retractbench/common/error.h"
 #include "retractbench/common/yaml_map.h"
+#include "retractbench/testing/expect_error.h"
 
 namespace rb {
 namespace {
 
-// Runs `f`; expects rb::Error whose message holds every one of `needles`.
-void ExpectError(const std::function<void()>& f, std::initializer_list<std::string> needles,
-                 const std::string& label) {
-  try {
-    f();
-    ADD_FAILURE() << label << ": accepted";
-  } catch (const Error& e) {
-    for (const std::string& n : needles)
-      EXPECT_NE(std::string(e.what()).find(n), std::string::npos) << label << ": " << e.what();
-  }
-}
+using testing::ExpectError;
 
 struct BadTrainOption {
   std::string field;  // as the message names it

@@ -11,18 +11,12 @@
 #include "retractbench/calibrate/replay.h"
 #include "retractbench/calibrate/shell_fem.h"
 #include "retractbench/common/error.h"
+#include "retractbench/testing/expect_error.h"
 
 namespace rb {
 namespace {
 
-void ExpectError(const std::function<void()>& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << needle << ": accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
+using testing::ExpectError;
 
 TEST(CalibrateOptions, DefaultsAreValid) {
   std::string why;

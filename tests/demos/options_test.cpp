@@ -10,6 +10,7 @@
 #include "retractbench/demos/human_like_expert.h"
 #include "retractbench/demos/inspect.h"
 #include "retractbench/demos/mlagents_import.h"
+#include "retractbench/testing/expect_error.h"
 #include "test_support.h"
 
 namespace rb {
@@ -18,14 +19,7 @@ namespace {
 using testing_support::TestScene;
 using testing_support::TestTask;
 
-void ExpectError(const std::function<void()>& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << needle << ": accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
+using testing::ExpectError;
 
 TEST(DemosOptions, DefaultsAreValid) {
   std::string why;

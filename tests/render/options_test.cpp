@@ -8,18 +8,12 @@
 #include "retractbench/render/exposure.h"
 #include "retractbench/render/images.h"
 #include "retractbench/render/renderer.h"
+#include "retractbench/testing/expect_error.h"
 
 namespace rb {
 namespace {
 
-void ExpectError(const std::function<void()>& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << needle << ": accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
+using testing::ExpectError;
 
 TEST(RenderOptionsIsValid, TheRendererRefusesABadFieldBeforeMakingAContext) {
   const Scene scene = LoadScene(DefaultScenePath());

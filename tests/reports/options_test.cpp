@@ -10,18 +10,12 @@
 #include "retractbench/reports/gnuplot.h"
 #include "retractbench/reports/learning_curves.h"
 #include "retractbench/reports/report.h"
+#include "retractbench/testing/expect_error.h"
 
 namespace rb {
 namespace {
 
-void ExpectError(const std::function<void()>& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << needle << ": accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
+using testing::ExpectError;
 
 TEST(ReportOptionsIsValid, DefaultsAreValid) {
   std::string why;

@@ -12,18 +12,12 @@
 #include "retractbench/task/policy_field.h"
 #include "retractbench/task/retraction_environment.h"
 #include "retractbench/suite/train_benchmark.h"
+#include "retractbench/testing/expect_error.h"
 
 namespace rb {
 namespace {
 
-void ExpectError(const std::function<void()>& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << needle << ": accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
+using testing::ExpectError;
 
 TEST(SuiteOptions, DefaultsAreValid) {
   std::string why;
