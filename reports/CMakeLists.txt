@@ -14,7 +14,9 @@ add_library(rb_reports
   tables.cpp
   gnuplot.cpp
   html.cpp
+  figure_style.cpp
   figures.cpp
+  curve_figures.cpp
   report.cpp
   report_tables.cpp
   variants_table.cpp

@@ -2,116 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cctype>
 #include <sstream>
 
 #include "retractbench/reports/csv.h"
+#include "figure_style.h"
 
 namespace rb {
-namespace {
-
-// Colour per algorithm, in a fixed order so PPO and GAIL look the same in every figure.
-std::string AlgoColour(const std::string& algo) {
-  if (algo == "ppo") return "#1f77b4";
-  if (algo == "gail") return "#d95f02";
-  // Not std::hash: its values differ between standard libraries, the report must not.
-  static const char* kOthers[] = {"#1b9e77", "#7570b3", "#e7298a", "#66a61e"};
-  unsigned sum = 0;
-  for (unsigned char c : algo) sum += c;
-  return kOthers[sum % 4];
-}
-
-std::string Label(const std::string& algo) {
-  std::string out = algo;
-  for (char& c : out) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return out;
-}
-
-std::string CurveCsv(const Curve& c) {
-  std::string out = "step,mean,min,max\n";
-  for (size_t b = 0; b < c.step.size(); ++b) {
-    out += CsvLine({FormatNumber(c.step[b], 10), FormatNumber(c.mean[b]), FormatNumber(c.min[b]),
-                    FormatNumber(c.max[b])});
-  }
-  return out;
-}
-
-}  // namespace
-
-Figure LearningCurvesFigure(
-    const std::map<std::string, std::map<std::string, Curve, AlgoOrder>>& curves,
-    std::int64_t total_steps, const std::vector<double>& levels, const CurveOptions& options,
-    const std::map<std::string, std::map<std::string, double>>& separations) {
-  Figure f;
-  f.name = "learning_curves";
-  f.title = "Learning curves (Fig. 4)";
-  f.caption = "Normalised cumulative reward (raw extrinsic episode return / the task's maximum "
-              "episode length, in [-1, 0]; an episode ending early at p_T scores near 0) "
-              "against environment steps, mean over seeds in " + std::to_string(options.bins) +
-              " equal step bins with the min-max band across seeds; dotted lines mark the "
-              "sample-efficiency levels, dashed lines where an algorithm separates from PPO.";
-  const int panels = static_cast<int>(curves.size());
-  f.width_scale = panels > 1 ? 0.8 * panels : 1.0;
-  std::string tidy = "backend,algo,step,mean,min,max,seeds\n";
-  for (const auto& [backend, by_algo] : curves) {
-    for (const auto& [algo, c] : by_algo) {
-      f.data["learning_curves-" + backend + "-" + algo + ".csv"] = CurveCsv(c);
-      for (size_t b = 0; b < c.step.size(); ++b) {
-        tidy += CsvLine({backend, algo, FormatNumber(c.step[b], 10), FormatNumber(c.mean[b]),
-                         FormatNumber(c.min[b]), FormatNumber(c.max[b]), std::to_string(c.seeds)});
-      }
-    }
-  }
-  f.data["learning_curves.csv"] = tidy;
-  // Steps in millions, or thousands for short runs (the quick preset).
-  const bool millions = total_steps >= 1'000'000;
-  const std::string unit = millions ? "1e6" : "1e3";
-  const double scale = millions ? 1e6 : 1e3;
-  std::ostringstream b;
-  b << "set multiplot layout 1," << std::max(panels, 1) << " title "
-    << GnuplotQuote("Normalised cumulative reward, mean and min-max over seeds") << "\n"
-    << "set xlabel \"Environment steps (" << (millions ? "millions" : "thousands") << ")\"\n"
-    << "set ylabel \"Normalised cumulative reward\"\n"
-    << "set xrange [0:" << FormatNumber(total_steps / scale, 10) << "]\n"
-    << "set yrange [-1:0]\n"
-    << "set format x \"%g\"\n"
-    << "set grid lc rgb \"#dddddd\"\n"
-    << "set key bottom right\n"
-    << "set style fill transparent solid 0.25 noborder\n";
-  for (const auto& [backend, by_algo] : curves) {
-    b << "set title " << GnuplotQuote(backend) << "\n"
-      << "unset arrow\n"
-      << "unset label\n";
-    if (auto it = separations.find(backend); it != separations.end()) {
-      int n = 1;
-      for (const auto& [algo, step] : it->second) {
-        const std::string x = FormatNumber(step / scale, 10), colour = GnuplotQuote(AlgoColour(algo));
-        b << "set arrow " << n << " from " << x << ", graph 0 to " << x
-          << ", graph 1 nohead dt 2 lc rgb " << colour << "\n"
-          << "set label " << n << " " << GnuplotQuote(Label(algo) + " separates") << " at " << x
-          << ", graph 0.96 offset 0.5,0 font \",9\" tc rgb " << colour << "\n";
-        ++n;
-      }
-    }
-    std::vector<std::string> items;
-    for (const auto& [algo, c] : by_algo) {
-      const std::string file = GnuplotQuote("learning_curves-" + backend + "-" + algo + ".csv");
-      const std::string colour = GnuplotQuote(AlgoColour(algo));
-      items.push_back(file + " skip 1 using ($1/" + unit + "):3:4 with filledcurves fc rgb " + colour + " notitle");
-      items.push_back(file + " skip 1 using ($1/" + unit + "):2 with lines lc rgb " + colour + " lw 2 title " +
-                      GnuplotQuote(Label(algo)));
-    }
-    for (double level : levels) {
-      items.push_back(FormatNumber(level) + " with lines dt 3 lc rgb \"#777777\" notitle");
-    }
-    b << "plot ";
-    for (size_t i = 0; i < items.size(); ++i) b << (i ? ", \\\n     " : "") << items[i];
-    b << "\n";
-  }
-  b << "unset multiplot\n";
-  f.body = b.str();
-  return f;
-}
 
 std::string HeatmapCsv(const std::vector<HeatmapCell>& cells) {
   std::string out = "ix,iy,x_mm,y_mm,exposure,success_rate,tear_rate,grasp_rate,grasp_to_tumour_mm\n";
@@ -193,7 +89,7 @@ Figure GridHeatmap(const GridMetric& m, const std::string& backend,
     f.data[file] = HeatmapCsv(grid);
     const std::string q = GnuplotQuote(file);
     const std::string label = "sprintf(\"" + m.format + "\", " + col + ")";
-    b << "set title " << GnuplotQuote(std::string("(") + letter++ + ") " + Label(algo)) << "\n"
+    b << "set title " << GnuplotQuote(std::string("(") + letter++ + ") " + AlgoLabel(algo)) << "\n"
       << "plot " << q << " skip 1 using 3:4:" << m.column << " with image notitle, \\\n"
       << "     " << q << " skip 1 using 3:4:(" << dark_cells << " ? " << label << " : \"\") "
       << "with labels left offset 0.3,-0.6 font \",8\" tc rgb \"white\" notitle, \\\n"

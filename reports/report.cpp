@@ -116,6 +116,36 @@ std::map<std::string, std::map<std::string, double>> Separations(const Context& 
   return separations;
 }
 
+// Each suite variant with a curve and its baseline, per training backend: grouped by baseline
+// (in display order), as the variants table lists them.
+std::map<std::string, std::vector<VariantPanel>> VariantPanels(const Context& c, const Curves& curves) {
+  std::map<std::string, std::vector<VariantPanel>> panels;
+  for (const auto& [backend, by_algo] : c.groups) {
+    std::vector<VariantPanel> p;
+    for (const auto& [algo, runs] : by_algo) {
+      const auto drawn = curves.find(backend);
+      if (runs.front()->variant_of.empty() || drawn == curves.end() || !drawn->second.count(algo)) continue;
+      p.push_back({algo, runs.front()->variant_of, runs.front()->variant_changes});
+    }
+    std::stable_sort(p.begin(), p.end(), [](const VariantPanel& a, const VariantPanel& b) {
+      return AlgoOrder()(a.baseline, b.baseline);
+    });
+    if (!p.empty()) panels[backend] = std::move(p);
+  }
+  return panels;
+}
+
+// The curves of the algorithms that are not suite variants (the learning-curves figure's).
+Curves BaselineCurves(const Context& c, const Curves& curves) {
+  Curves out;
+  for (const auto& [backend, by_algo] : curves) {
+    for (const auto& [algo, curve] : by_algo) {
+      if (c.groups.at(backend).at(algo).front()->variant_of.empty()) out[backend][algo] = curve;
+    }
+  }
+  return out;
+}
+
 // Two figures per training backend (exposure, grasp distance), from the evaluations on it.
 std::vector<Figure> HeatmapFigures(const Context& c) {
   std::vector<Figure> heatmaps;
@@ -212,13 +242,32 @@ ReportSummary WriteReport(const fs::path& runs_dir, const fs::path& out_dir,
   for (const fs::path& d : {out_dir, figures, tables}) RemoveStaleTemporaries(d);  // a killed report's
 
   const Curves curves = LearningCurves(c);
-  std::vector<Figure> curve_figures;  // one, or none without episodes
-  if (!curves.empty()) {
-    curve_figures.push_back(LearningCurvesFigure(curves, c.total_steps, options.reward_levels,
-                                                 options.curves, Separations(c, curves)));
+  // With suite variants the learning curves show the baselines only, and each backend's
+  // variants get a figure of their own, each against its baseline; without, all as before.
+  const auto variant_panels = VariantPanels(c, curves);
+  const Curves baseline_curves = variant_panels.empty() ? curves : BaselineCurves(c, curves);
+  std::vector<Figure> curve_figures, variant_figures;  // one, or none without episodes; per backend
+  if (!baseline_curves.empty()) {
+    Figure f = LearningCurvesFigure(baseline_curves, c.total_steps, options.reward_levels, options.curves,
+                                    Separations(c, baseline_curves));
+    if (!variant_panels.empty()) {
+      std::string names;
+      for (const auto& [backend, p] : variant_panels) {
+        names += (names.empty() ? "variant_curves-" : ", variant_curves-") + backend;
+      }
+      f.caption += " Suite variants are left out here; each is drawn against its baseline in " + names + ".";
+    }
+    curve_figures.push_back(std::move(f));
+  }
+  for (const auto& [backend, p] : variant_panels) {
+    variant_figures.push_back(VariantCurvesFigure(backend, curves.at(backend), p, c.total_steps,
+                                                  options.reward_levels, options.curves));
   }
   const std::vector<Figure> heatmaps = HeatmapFigures(c);
   for (const Figure& f : curve_figures) summary.warnings.push_back(RenderFigure(f, figures, options.gnuplot));
+  for (const Figure& f : variant_figures) {
+    summary.warnings.push_back(RenderFigure(f, figures, options.gnuplot));
+  }
   for (const Figure& f : heatmaps) summary.warnings.push_back(RenderFigure(f, figures, options.gnuplot));
   std::erase(summary.warnings, std::string());
   const std::string frames_html = CopyFrames(c, figures);
@@ -258,7 +307,12 @@ ReportSummary WriteReport(const fs::path& runs_dir, const fs::path& out_dir,
   sections.push_back({"Learning curves", lc + TableHtml(efficiency, "tables/") + TableHtml(training, "tables/")});
   sections.push_back({"Tumour exposure", hm + TableHtml(ate, "tables/") + TableHtml(grasp, "tables/") +
                                                 TableHtml(evaluations, "tables/")});
-  if (!variants.rows.empty()) sections.push_back({"Variants", TableHtml(variants, "tables/")});
+  if (!variants.rows.empty() || !variant_figures.empty()) {
+    std::string v;
+    for (const Figure& f : variant_figures) v += FigureHtml(f, "figures/");
+    if (!variants.rows.empty()) v += TableHtml(variants, "tables/");
+    sections.push_back({"Variants", v});
+  }
   sections.push_back({"Backend comparison",
                       TableHtml(transfer, "tables/") + TableHtml(speed, "tables/") +
                           TableHtml(suite_time, "tables/")});

@@ -3,20 +3,17 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <cstdlib>
-
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
 #include "retractbench/testing/fake_runs.h"
 #include "retractbench/reports/gnuplot.h"
 #include "retractbench/reports/report.h"
+#include "have_gnuplot.h"
 #include "test_dir.h"
 
 namespace rb {
 namespace {
 namespace fs = std::filesystem;
-
-bool HaveGnuplot() { return std::system("gnuplot --version > /dev/null 2>&1") == 0; }
 
 // Every file under `root`, relative to it.
 std::vector<std::string> FilesUnder(const fs::path& root) {

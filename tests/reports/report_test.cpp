@@ -4,19 +4,17 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <cstdlib>
 
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
 #include "retractbench/testing/fake_runs.h"
 #include "retractbench/reports/tables.h"
+#include "have_gnuplot.h"
 #include "test_dir.h"
 
 namespace rb {
 namespace {
 namespace fs = std::filesystem;
-
-bool HaveGnuplot() { return std::system("gnuplot --version > /dev/null 2>&1") == 0; }
 
 // Two backends, two algorithms, two seeds, short runs: the whole report in about a second.
 void SmallRuns(const fs::path& dir) {

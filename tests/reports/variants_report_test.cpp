@@ -1,13 +1,17 @@
 // The report's handling of suite variants: run folders named by variant, validation files,
 // the variants table and its choice rule (docs/experiments.md).
+#include <set>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
 #include "retractbench/testing/fake_runs.h"
+#include "retractbench/reports/figures.h"
 #include "retractbench/reports/report.h"
 #include "retractbench/reports/tables.h"
+#include "have_gnuplot.h"
 #include "test_dir.h"
 
 namespace rb {
@@ -33,14 +37,15 @@ std::string ValidationJson(const std::string& backend, double te) {
 
 // Copies each seed of <backend>-<algo> to <backend>-<variant>, marked as a variant in its manifest.
 void AddVariant(const fs::path& runs, const std::string& backend, const std::string& algo,
-                const std::string& variant, int seeds) {
+                const std::string& variant, int seeds,
+                const std::string& changes = "overrides {normalize: true}") {
   for (int seed = 1; seed <= seeds; ++seed) {
     const std::string suffix = "-seed" + std::to_string(seed);
     const fs::path to = runs / (backend + "-" + variant + suffix);
     fs::copy(runs / (backend + "-" + algo + suffix), to, fs::copy_options::recursive);
     nlohmann::json m = nlohmann::json::parse(ReadFile(to / "manifest.json"));
     m["variant"] = variant;
-    m["variant_changes"] = "overrides {normalize: true}";
+    m["variant_changes"] = changes;
     WriteFileAtomic(to / "manifest.json", m.dump(2));
   }
 }
@@ -57,9 +62,9 @@ void SetEpisodeLengths(const fs::path& run, int length) {
 struct Fixture {
   TestDir dir;
   fs::path runs;
-  Fixture() : runs(dir.path() / "runs") {
+  explicit Fixture(std::vector<std::string> backends = {"bullet"}) : runs(dir.path() / "runs") {
     FakeRunsOptions f;
-    f.backends = {"bullet"};
+    f.backends = std::move(backends);
     f.seeds = 2;
     f.steps = 200000;
     f.frames = false;
@@ -109,9 +114,10 @@ TEST(VariantsReport, VariantsSitBesideTheirBaselineAndTheRuleChoosesOnValidation
   EXPECT_EQ(t.rows[2][12], "");
   EXPECT_EQ(t.rows[0][12], "");
 
-  // The other tables and the curves carry the variants as algorithms of their own.
+  // The other tables carry the variants as algorithms of their own; the curves are in their figure.
   const fs::path out = f.dir.path() / "report";
-  EXPECT_TRUE(fs::is_regular_file(out / "figures/learning_curves-bullet-gail-better.csv"));
+  EXPECT_FALSE(fs::exists(out / "figures/learning_curves-bullet-gail-better.csv"));
+  EXPECT_TRUE(fs::is_regular_file(out / "figures/variant_curves-bullet-gail-better.csv"));
   const Table runs = ParseCsv(ReadFile(out / "tables/runs.csv"), "runs.csv");
   EXPECT_EQ(runs.rows.size(), 8u);
   const Table ate = ParseCsv(ReadFile(out / "tables/ate.csv"), "ate.csv");
@@ -169,6 +175,11 @@ TEST(VariantsReport, NoVariantsNoTableAndBadValidationFilesAreRefused) {
   WriteReport(f.runs, f.dir.path() / "plain", o);
   EXPECT_FALSE(fs::exists(f.dir.path() / "plain/tables/variants.csv"));
   EXPECT_EQ(ReadFile(f.dir.path() / "plain/index.html").find("Variants"), std::string::npos);
+  // No variant figure either, and the learning curves name none.
+  for (const auto& e : fs::directory_iterator(f.dir.path() / "plain/figures")) {
+    EXPECT_FALSE(e.path().filename().string().starts_with("variant_curves")) << e.path();
+  }
+  EXPECT_EQ(ReadFile(f.dir.path() / "plain/index.html").find("variant_curves"), std::string::npos);
 
   // A run folder named like a variant's run but without a manifest is an error, as for any run.
   fs::create_directories(f.runs / "bullet-gail-x-seed1");
@@ -198,6 +209,114 @@ TEST(VariantsReport, NoVariantsNoTableAndBadValidationFilesAreRefused) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("no validation_grid"), std::string::npos) << e.what();
   }
+}
+
+// The panels of a variant_curves script: each "set title" line and the plot command after it.
+std::vector<std::string> Panels(const std::string& script) {
+  std::vector<std::string> panels;
+  for (size_t at = script.find("  set title "); at != std::string::npos;) {
+    const size_t next = script.find("  set title ", at + 1);
+    panels.push_back(script.substr(at, next == std::string::npos ? std::string::npos : next - at));
+    at = next;
+  }
+  return panels;
+}
+
+bool Has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+TEST(VariantCurves, OnePanelPerVariantAgainstItsBaselineFromTheLearningCurves) {
+  Fixture f({"bullet", "simbody"});
+  AddVariant(f.runs, "bullet", "gail", "gail-same", 2);
+  AddVariant(f.runs, "bullet", "gail", "gail-d-lr", 2,
+             "overrides {reward_signals: {gail: {learning_rate_schedule: linear}}}");
+  AddVariant(f.runs, "bullet", "ppo", "ppo-flat", 2, "overrides {beta: 0.01}");
+  // Every episode of ppo-flat returns -100: -100 / 2500 = -0.04 from its first episode (5000 steps) on.
+  for (int seed = 1; seed <= 2; ++seed) SetEpisodeLengths(f.runs / ("bullet-ppo-flat-seed" + std::to_string(seed)), 2500);
+  const Table variants = f.Report();
+  const fs::path figures = f.dir.path() / "report/figures";
+
+  // One figure, for the backend with variants; one panel per variant, grouped by baseline in
+  // display order (PPO first), in a grid of up to 4 columns.
+  EXPECT_FALSE(fs::exists(figures / "variant_curves-simbody.gp"));
+  const std::string script = ReadFile(figures / "variant_curves-bullet.gp");
+  EXPECT_TRUE(Has(script, "set multiplot layout 1,3 ")) << script;
+  EXPECT_TRUE(Has(script, "set termoption noenhanced\n")) << script;  // '_' and '}' drawn as they are
+  const std::vector<std::string> panels = Panels(script);
+  ASSERT_EQ(panels.size(), 3u) << script;
+  struct Expected {
+    std::string variant, baseline, colour, changes;
+  };
+  const Expected expected[] = {
+      {"ppo-flat", "ppo", "#1f77b4", "overrides {beta: 0.01}"},
+      {"gail-d-lr", "gail", "#d95f02", "overrides \xe2\x80\xa6 {learning_rate_schedule: linear}}}"},
+      {"gail-same", "gail", "#d95f02", "overrides {normalize: true}"},
+  };
+  for (size_t i = 0; i < 3; ++i) {
+    const Expected& e = expected[i];
+    const std::string& p = panels[i];
+    EXPECT_TRUE(Has(p, "set title '" + e.variant + "'.\"\\n\".'" + e.changes + "'\n")) << p;
+    EXPECT_TRUE(Has(p, "'variant_curves-bullet-" + e.baseline + ".csv' skip 1 using ($1/1e3):2 with lines lc rgb '" +
+                           e.colour + "'")) << p;
+    EXPECT_TRUE(Has(p, "'variant_curves-bullet-" + e.variant + ".csv' skip 1 using ($1/1e3):2 with lines lc rgb "
+                       "'#7b3294'")) << p;
+    EXPECT_TRUE(Has(p, "-0.05 with lines dt 3")) << p;  // the sample-efficiency levels
+  }
+
+  // The baselines' data are the learning curves' own files; a variant's are its curve: gail-same
+  // copies gail's runs, and ppo-flat is -0.04 in every bin but the first (no episode yet).
+  EXPECT_EQ(ReadFile(figures / "variant_curves-bullet-ppo.csv"), ReadFile(figures / "learning_curves-bullet-ppo.csv"));
+  EXPECT_EQ(ReadFile(figures / "variant_curves-bullet-gail.csv"), ReadFile(figures / "learning_curves-bullet-gail.csv"));
+  EXPECT_EQ(ReadFile(figures / "variant_curves-bullet-gail-same.csv"),
+            ReadFile(figures / "learning_curves-bullet-gail.csv"));
+  const Table flat = ParseCsv(ReadFile(figures / "variant_curves-bullet-ppo-flat.csv"), "ppo-flat");
+  ASSERT_EQ(flat.rows.size(), 50u);
+  EXPECT_EQ(flat.rows[0], (std::vector<std::string>{"2000", "", "", ""}));
+  for (size_t b = 1; b < 50; ++b) {
+    EXPECT_EQ(flat.rows[b], (std::vector<std::string>{std::to_string(4000 * b + 2000), "-0.04", "-0.04", "-0.04"}));
+  }
+  ASSERT_EQ(variants.rows.size(), 5u);  // ppo, ppo-flat, gail, gail-d-lr, gail-same
+  EXPECT_EQ(variants.rows[1][1], "ppo-flat");
+  EXPECT_EQ(variants.rows[1][11], "-0.040");  // the variants table's final reward, the same curve
+
+  // The learning curves keep the baselines and say where the variants are.
+  const Table tidy = ParseCsv(ReadFile(figures / "learning_curves.csv"), "learning_curves.csv");
+  std::set<std::string> algos;
+  for (const auto& row : tidy.rows) algos.insert(row[1]);
+  EXPECT_EQ(algos, (std::set<std::string>{"gail", "ppo"}));
+  for (const char* v : {"ppo-flat", "gail-same", "gail-d-lr"}) {
+    EXPECT_FALSE(fs::exists(figures / ("learning_curves-bullet-" + std::string(v) + ".csv"))) << v;
+    EXPECT_FALSE(Has(ReadFile(figures / "learning_curves.gp"), v)) << v;
+  }
+  const std::string index = ReadFile(f.dir.path() / "report/index.html");
+  EXPECT_TRUE(Has(index, "each is drawn against its baseline in variant_curves-bullet.")) << index;
+  // The figure sits in the Variants section, before its table.
+  const size_t figure = index.find("<figure id=\"variant_curves-bullet\">");
+  ASSERT_NE(figure, std::string::npos);
+  EXPECT_LT(index.find("<h2>Variants</h2>"), figure);
+  EXPECT_LT(figure, index.find("id=\"variants\""));
+
+  // gnuplot draws it without a word: the titles' '_' and unbalanced '}' are plain text.
+  if (!HaveGnuplot()) return;
+  ReportOptions o;
+  o.bootstrap.resamples = 200;
+  const ReportSummary rendered = WriteReport(f.runs, f.dir.path() / "rendered", o);
+  for (const std::string& w : rendered.warnings) EXPECT_EQ(w.find("variant_curves"), std::string::npos) << w;
+  for (const char* format : {".svg", ".png", ".pdf"}) {
+    EXPECT_GT(fs::file_size(f.dir.path() / "rendered/figures" / ("variant_curves-bullet" + std::string(format))), 0u);
+  }
+}
+
+TEST(VariantCurves, LongChangesKeepTheirFirstAndLastWords) {
+  EXPECT_EQ(ShortChanges("overrides {normalize: true}"), "overrides {normalize: true}");
+  EXPECT_EQ(ShortChanges("overrides {reward_signals: {gail: {learning_rate_schedule: linear}}}"),
+            "overrides \xe2\x80\xa6 {learning_rate_schedule: linear}}}");
+  EXPECT_EQ(ShortChanges("demos demos/a.csv; task {step_mm: 1.0}; overrides {beta: 0.01}", 40),
+            "demos demos/a.csv; \xe2\x80\xa6 {beta: 0.01}");
+  // One word too long: cut, never inside a UTF-8 character (\xc3\xa9 is one).
+  EXPECT_EQ(ShortChanges("demos/" + std::string(10, 'a') + "\xc3\xa9" + std::string(10, 'b'), 17),
+            "demos/aaaaaaaaaa\xe2\x80\xa6");
+  EXPECT_EQ(ShortChanges("demos/" + std::string(10, 'a') + "\xc3\xa9" + std::string(10, 'b'), 18),
+            "demos/aaaaaaaaaa\xc3\xa9\xe2\x80\xa6");
 }
 
 }  // namespace

@@ -20,6 +20,27 @@ Figure LearningCurvesFigure(
     std::int64_t total_steps, const std::vector<double>& levels, const CurveOptions& options,
     const std::map<std::string, std::map<std::string, double>>& separations = {});
 
+// One panel of the variant curves: a suite variant and the algorithm it is a variant of.
+struct VariantPanel {
+  std::string variant;   // the report's label of the variant's runs (manifest variant)
+  std::string baseline;  // its algorithm (manifest algo)
+  std::string changes;   // what it changes (manifest variant_changes)
+};
+
+// variant_curves-<backend>: small multiples in a grid of up to 4 columns, one panel per entry of
+// `panels` in that order, each the baseline's curve (its colour) against the variant's (one
+// fixed colour), mean line and min-max band, titled with the variant and ShortChanges(changes).
+// `curves` are the backend's learning curves (curves[algo], the same as LearningCurvesFigure
+// draws); data: variant_curves-<backend>-<algo>.csv per series drawn.
+Figure VariantCurvesFigure(const std::string& backend, const std::map<std::string, Curve, AlgoOrder>& curves,
+                           const std::vector<VariantPanel>& panels, std::int64_t total_steps,
+                           const std::vector<double>& levels, const CurveOptions& options);
+
+// A variant's changes for a panel title: as is if at most `max_chars` bytes, else about that
+// many characters: its first and last words around an ellipsis, so a long override keeps both
+// what it sets and its value (a single word too long is cut).
+std::string ShortChanges(const std::string& changes, size_t max_chars = 48);
+
 // cells[algo] for one backend: one panel per algorithm, the fat boundary dashed and the
 // attachment solid (both red, as in the paper).
 Figure HeatmapFigure(const std::string& backend,
