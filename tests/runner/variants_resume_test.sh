@@ -37,6 +37,11 @@ grep -q "normalize: true" "$work/whole/runs/bullet-gail-normalize-seed0/config.y
 grep -q "normalize: false" "$work/whole/runs/bullet-gail-seed0/config.yaml"
 # The variants table: each baseline, then its variant.
 cut -d, -f2,3 "$work/whole/report/tables/variants.csv" | tr '\n' ' ' | grep -q "Variant,Of ppo, ppo-units-m,ppo gail, gail-normalize,gail"
+# The variants' curves: a panel each against its baseline; the learning curves keep the baselines.
+grep -c "^  set title 'ppo-units-m'\|^  set title 'gail-normalize'" "$work/whole/report/figures/variant_curves-bullet.gp" | grep -qx 2
+if command -v gnuplot >/dev/null; then test -s "$work/whole/report/figures/variant_curves-bullet.png"; fi
+cmp "$work/whole/report/figures/variant_curves-bullet-gail.csv" "$work/whole/report/figures/learning_curves-bullet-gail.csv"
+cut -d, -f2 "$work/whole/report/figures/learning_curves.csv" | sort -u | tr '\n' ' ' | grep -qx "algo gail ppo "
 
 # Kill the run and its job processes (one process group) once training has started.
 setsid "$exe" run --preset "$suite" --out "$work/killed" --no-estimate --jobs 2 2>/dev/null &
