@@ -15,6 +15,7 @@ add_library(rb_reports
   gnuplot.cpp
   html.cpp
   figure_style.cpp
+  panel_grid.cpp
   figures.cpp
   curve_figures.cpp
   report.cpp

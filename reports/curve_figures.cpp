@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "figure_style.h"
+#include "panel_grid.h"
 #include "retractbench/reports/csv.h"
 #include "retractbench/reports/figures.h"
 
@@ -165,15 +166,15 @@ Figure VariantCurvesFigure(const std::string& backend, const std::map<std::strin
               "(manifest variant_changes, shortened if long); dotted lines mark the "
               "sample-efficiency levels.";
   // A grid of up to 4 columns; each panel about half the size of a learning-curves panel.
-  const int n = std::max(static_cast<int>(panels.size()), 1);
-  const int columns = std::min(n, 4), rows = (n + columns - 1) / columns;
-  f.width_scale = std::max(1.0, 0.5 * columns);
-  f.height_scale = std::max(1.0, 0.6 * rows + 0.15);
+  const PanelGrid grid = PanelGridOf(static_cast<int>(panels.size()),
+                                     {.max_columns = 4, .panel_width = 0.5, .panel_height = 0.6, .title_height = 0.15});
+  f.width_scale = grid.width_scale;
+  f.height_scale = grid.height_scale;
   const StepAxis axis(total_steps);
   std::ostringstream b;
   // Names and changes are data: no enhanced-text markup (an '_' is no subscript, a '}' no error).
   b << "set termoption noenhanced\n"
-    << "set multiplot layout " << rows << "," << columns << " title "
+    << "set multiplot layout " << grid.rows << "," << grid.columns << " title "
     << GnuplotQuote("Suite variants against their baselines, " + backend +
                     ": normalised cumulative reward, mean and min-max over seeds")
     << "\n"

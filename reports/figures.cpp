@@ -6,6 +6,7 @@
 
 #include "retractbench/reports/csv.h"
 #include "figure_style.h"
+#include "panel_grid.h"
 
 namespace rb {
 
@@ -31,6 +32,13 @@ struct GridMetric {
   std::string format;       // printf format of the cell labels
 };
 
+// A panel's letter: a to z, then aa, ab, ... (a suite may have more than 26 algorithms).
+std::string PanelLetter(int i) {
+  std::string out(1, static_cast<char>('a' + i % 26));
+  for (i /= 26; i > 0; i = (i - 1) / 26) out.insert(out.begin(), static_cast<char>('a' + (i - 1) % 26));
+  return out;
+}
+
 Figure GridHeatmap(const GridMetric& m, const std::string& backend,
                    const std::map<std::string, std::vector<HeatmapCell>, AlgoOrder>& cells,
                    const SceneOutline& o) {
@@ -38,9 +46,12 @@ Figure GridHeatmap(const GridMetric& m, const std::string& backend,
   f.name = m.name + "-" + backend;
   f.title = m.title;
   f.caption = m.caption;
-  const int panels = static_cast<int>(cells.size());
-  f.width_scale = panels > 1 ? 0.75 * panels : 1.0;
-  f.height_scale = 1.1;
+  // One row of up to 4 panels, then more rows of 4: the figure grows so each panel keeps the
+  // size it has in one row (and its own colour box), however many variants a suite has.
+  const PanelGrid layout = PanelGridOf(static_cast<int>(cells.size()),
+                                     {.max_columns = 4, .panel_width = 0.75, .panel_height = 1.06, .title_height = 0.04});
+  f.width_scale = layout.width_scale;
+  f.height_scale = layout.height_scale;
   // Cells are centred on the starts, so the image reaches half a cell beyond the grid.
   const double dx = o.nx > 1 ? (o.grid_x_mm[1] - o.grid_x_mm[0]) / (o.nx - 1) : 10.0;
   const double dy = o.ny > 1 ? (o.grid_y_mm[1] - o.grid_y_mm[0]) / (o.ny - 1) : 10.0;
@@ -62,7 +73,11 @@ Figure GridHeatmap(const GridMetric& m, const std::string& backend,
   const std::string col = "$" + std::to_string(m.column);
   const std::string dark_cells = m.bright_is_low ? col + " > " + FormatNumber(split) : col + " < " + FormatNumber(split);
   std::ostringstream b;
-  b << "set multiplot layout 1," << std::max(panels, 1) << " title " << GnuplotQuote(m.heading + ", " + backend)
+  // A '_' in a variant's name is a subscript in enhanced text: draw the titles as they are.
+  if (std::any_of(cells.begin(), cells.end(), [](const auto& c) { return c.first.find('_') != std::string::npos; })) {
+    b << "set termoption noenhanced\n";
+  }
+  b << "set multiplot layout " << layout.rows << "," << layout.columns << " title " << GnuplotQuote(m.heading + ", " + backend)
     << "\n"
     << "set size ratio -1\n"
     << "set xrange [" << FormatNumber(std::min(o.grid_x_mm[0] - dx / 2, o.fat_x_mm[0] - 1)) << ":"
@@ -83,13 +98,13 @@ Figure GridHeatmap(const GridMetric& m, const std::string& backend,
     << "set arrow 1 from " << FormatNumber(ax0) << "," << FormatNumber(ay0) << " to "
     << FormatNumber(ax1) << "," << FormatNumber(ay1)
     << " nohead front lc rgb \"red\" dashtype 1 linewidth 4\n";
-  char letter = 'a';
+  int panel = 0;
   for (const auto& [algo, grid] : cells) {
     const std::string file = m.name + "-" + backend + "-" + algo + ".csv";
     f.data[file] = HeatmapCsv(grid);
     const std::string q = GnuplotQuote(file);
     const std::string label = "sprintf(\"" + m.format + "\", " + col + ")";
-    b << "set title " << GnuplotQuote(std::string("(") + letter++ + ") " + AlgoLabel(algo)) << "\n"
+    b << "set title " << GnuplotQuote("(" + PanelLetter(panel++) + ") " + AlgoLabel(algo)) << "\n"
       << "plot " << q << " skip 1 using 3:4:" << m.column << " with image notitle, \\\n"
       << "     " << q << " skip 1 using 3:4:(" << dark_cells << " ? " << label << " : \"\") "
       << "with labels left offset 0.3,-0.6 font \",8\" tc rgb \"white\" notitle, \\\n"

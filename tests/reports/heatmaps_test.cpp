@@ -82,6 +82,42 @@ TEST(Heatmaps, GraspDistanceIsTheMeanOverTheSeedsThatGrasped) {
   EXPECT_NE(f.body.find("0 \"#fde725\""), std::string::npos) << f.body;
 }
 
+TEST(Heatmaps, MoreThanFourPanelsWrapIntoRowsOfFourThatKeepThePanelSize) {
+  const SceneOutline o;
+  const EvaluationRecord e = Eval(0.0);
+  const std::vector<HeatmapCell> cells = ExposureGrid({&e}, o);
+  struct Expected {
+    int panels;
+    std::string layout;
+    double width, height;  // Figure's scales
+  };
+  // Up to 4: one row as always (0.75 of the default width per panel, 1.1 high); then rows of 4
+  // panels, the figure 1.06 higher per row and 0.04 for the title.
+  const Expected expected[] = {{1, "1,1", 1.0, 1.1},  {2, "1,2", 1.5, 1.1},  {3, "1,3", 2.25, 1.1},
+                               {4, "1,4", 3.0, 1.1},  {5, "2,4", 3.0, 2.16}, {8, "2,4", 3.0, 2.16},
+                               {9, "3,4", 3.0, 3.22}, {27, "7,4", 3.0, 7.46}};
+  for (const Expected& x : expected) {
+    std::map<std::string, std::vector<HeatmapCell>, AlgoOrder> by_algo;
+    for (int i = 0; i < x.panels; ++i) by_algo[std::string("v") + char('a' + i / 10) + char('0' + i % 10)] = cells;
+    for (const Figure& f : {HeatmapFigure("bullet", by_algo, o), GraspHeatmapFigure("bullet", by_algo, o)}) {
+      EXPECT_NE(f.body.find("set multiplot layout " + x.layout + " title"), std::string::npos) << x.panels;
+      EXPECT_EQ(f.width_scale, x.width) << x.panels;  // exactly: the scripts of up to 4 are unchanged
+      EXPECT_NEAR(f.height_scale, x.height, 1e-12) << x.panels;
+      if (x.panels <= 4) {
+        EXPECT_EQ(f.height_scale, 1.1);
+      }
+      EXPECT_EQ(f.body.find("noenhanced"), std::string::npos);  // no '_' in these names
+    }
+  }
+  // Panels are lettered a to z, then aa, ab...
+  std::map<std::string, std::vector<HeatmapCell>, AlgoOrder> many;
+  for (int i = 0; i < 28; ++i) many[std::string("v") + char('a' + i / 10) + char('0' + i % 10)] = cells;
+  const Figure f = HeatmapFigure("bullet", many, o);
+  EXPECT_NE(f.body.find("set title '(z) VC5'\n"), std::string::npos) << f.body;
+  EXPECT_NE(f.body.find("set title '(aa) VC6'\n"), std::string::npos) << f.body;
+  EXPECT_NE(f.body.find("set title '(ab) VC7'\n"), std::string::npos) << f.body;
+}
+
 TEST(Heatmaps, RefusesAWrongNumberOfStarts) {
   const SceneOutline o;
   EvaluationRecord e = Eval(0.0);

@@ -1,6 +1,9 @@
 // The report's handling of suite variants: run folders named by variant, validation files,
 // the variants table and its choice rule (docs/experiments.md).
+#include <algorithm>
+#include <cstdlib>
 #include <set>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -304,6 +307,102 @@ TEST(VariantCurves, OnePanelPerVariantAgainstItsBaselineFromTheLearningCurves) {
   for (const char* format : {".svg", ".png", ".pdf"}) {
     EXPECT_GT(fs::file_size(f.dir.path() / "rendered/figures" / ("variant_curves-bullet" + std::string(format))), 0u);
   }
+}
+
+// One panel's image as gnuplot's SVG places it, px.
+struct PanelBox {
+  double x = 0, width = 0, height = 0;
+};
+
+// Draws a figure's script as SVG in its folder; returns where each panel's image is across and
+// its size, and how often `text` is written (a colour box's label; gnuplot's SVG leaves out text
+// beyond its edges).
+std::pair<std::vector<PanelBox>, size_t> RenderedPanels(const fs::path& figures, const std::string& name,
+                                                        const std::string& text) {
+  const std::string command = "cd '" + figures.string() + "' && gnuplot -e 'formats=\"svg\"' " + name + ".gp 2>&1";
+  EXPECT_EQ(std::system(command.c_str()), 0) << command;
+  const std::string svg = ReadFile(figures / (name + ".svg"));
+  auto attribute = [&](size_t at, const std::string& key) {
+    return std::stod(svg.substr(svg.find(" " + key + "='", at) + key.size() + 3));
+  };
+  std::vector<PanelBox> panels;
+  for (size_t at = svg.find("<image "); at != std::string::npos; at = svg.find("<image ", at + 1)) {
+    panels.push_back({attribute(at, "x"), attribute(at, "width"), attribute(at, "height")});
+  }
+  size_t labels = 0;
+  for (const std::string& form : {">" + text + "</text>", ">" + text + "</tspan>"}) {
+    for (size_t at = svg.find(form); at != std::string::npos; at = svg.find(form, at + 1)) ++labels;
+  }
+  return {panels, labels};
+}
+
+TEST(VariantsReport, HeatmapsOfManyVariantsWrapIntoRowsOfFourPanelsOfTheSameSize) {
+  // The screening suite's variants (data/suites/screen.yaml), as `variant` of their baseline.
+  const std::pair<const char*, const char*> variants[] = {
+      {"ppo", "ppo-normalize"},     {"gail", "gail-normalize"},   {"gail", "gail-units-m"},
+      {"gail", "gail-units-mm"},    {"gail", "gail-d-lr-linear"}, {"gail", "gail-gp-100"},
+      {"gail", "gail-demos-10"},    {"ppo", "ppo-lr-constant"},   {"ppo", "ppo-beta-0_01"},
+      {"ppo", "ppo-gamma-0_995"},   {"ppo", "ppo-step-1mm"},      {"gail", "gail-demos-near"}};
+  Fixture f;
+  const fs::path figures = f.dir.path() / "report/figures";
+  // Four algorithms: one row, the figure as it has always been (3 x 0.75 wide, 1.1 high).
+  for (size_t i = 0; i < 2; ++i) AddVariant(f.runs, "bullet", variants[i].first, variants[i].second, 2);
+  f.Report();
+  for (const char* figure : {"exposure_heatmap-bullet.gp", "grasp_heatmap-bullet.gp"}) {
+    const std::string script = ReadFile(figures / figure);
+    EXPECT_TRUE(Has(script, "  set multiplot layout 1,4 title ")) << script;
+    EXPECT_TRUE(Has(script, "set terminal svg size 2700,572 ")) << script;
+    EXPECT_TRUE(Has(script, "set terminal pngcairo size 5400,1144 ")) << script;
+    EXPECT_TRUE(Has(script, "set terminal pdfcairo size 21in,4.4in ")) << script;
+    EXPECT_FALSE(Has(script, "noenhanced")) << script;
+    EXPECT_EQ(Panels(script).size(), 4u) << script;
+  }
+  std::pair<std::vector<PanelBox>, size_t> row;  // one row of four as drawn
+  if (HaveGnuplot()) {
+    row = RenderedPanels(figures, "exposure_heatmap-bullet", "TE");
+    ASSERT_EQ(row.first.size(), 4u);
+  }
+
+  // Fourteen: rows of 4, in display order; the figure grows by a panel's height per row
+  // (1.06 of the default 520 px; 0.04 for the title once) and stays 4 panels wide.
+  for (size_t i = 2; i < std::size(variants); ++i) {
+    AddVariant(f.runs, "bullet", variants[i].first, variants[i].second, 2);
+  }
+  fs::remove_all(f.dir.path() / "report");
+  f.Report();
+  const std::vector<std::string> order = {
+      "PPO", "PPO-BETA-0_01", "PPO-GAMMA-0_995", "PPO-LR-CONSTANT", "PPO-NORMALIZE", "PPO-STEP-1MM",
+      "GAIL", "GAIL-D-LR-LINEAR", "GAIL-DEMOS-10", "GAIL-DEMOS-NEAR", "GAIL-GP-100", "GAIL-NORMALIZE",
+      "GAIL-UNITS-M", "GAIL-UNITS-MM"};
+  for (const char* name : {"exposure_heatmap-bullet", "grasp_heatmap-bullet"}) {
+    const std::string script = ReadFile(figures / (std::string(name) + ".gp"));
+    EXPECT_TRUE(Has(script, "  set multiplot layout 4,4 title ")) << script;
+    EXPECT_TRUE(Has(script, "set terminal svg size 2700,2226 ")) << script;
+    EXPECT_TRUE(Has(script, "set terminal pngcairo size 5400,4452 ")) << script;
+    EXPECT_TRUE(Has(script, "set terminal pdfcairo size 21in,17.12in ")) << script;
+    // "0_01" is no subscript: the titles are plain text.
+    EXPECT_LT(script.find("  set termoption noenhanced\n"), script.find("set multiplot")) << script;
+    const std::vector<std::string> panels = Panels(script);
+    ASSERT_EQ(panels.size(), order.size()) << script;
+    for (size_t i = 0; i < order.size(); ++i) {
+      const std::string letter(1, static_cast<char>('a' + i));
+      EXPECT_TRUE(Has(panels[i], "set title '(" + letter + ") " + order[i] + "'\n")) << panels[i];
+    }
+    EXPECT_TRUE(fs::is_regular_file(figures / (std::string(name) + "-ppo-beta-0_01.csv")));
+  }
+  // Drawn, each row is the row of four again: every panel the same size at the same place
+  // across, and with it its colour box and the box's label where the row of four has one.
+  if (!HaveGnuplot()) return;
+  const auto [panels, labels] = RenderedPanels(figures, "exposure_heatmap-bullet", "TE");
+  ASSERT_EQ(panels.size(), order.size());
+  for (size_t i = 0; i < panels.size(); ++i) {
+    const PanelBox& one_row = row.first[i % 4];
+    EXPECT_NEAR(panels[i].x, one_row.x, 0.05) << i;  // SVG coordinates are written to 0.01 px
+    EXPECT_NEAR(panels[i].width, one_row.width, 0.05) << i;
+    EXPECT_NEAR(panels[i].height, one_row.height, 0.05) << i;
+  }
+  EXPECT_EQ(labels, 3 * row.second + std::min<size_t>(row.second, 2));  // 3 full rows and 2 panels
+  EXPECT_GE(labels, 3 * 3u + 2);
 }
 
 TEST(VariantCurves, LongChangesKeepTheirFirstAndLastWords) {

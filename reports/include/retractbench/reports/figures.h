@@ -42,7 +42,8 @@ Figure VariantCurvesFigure(const std::string& backend, const std::map<std::strin
 std::string ShortChanges(const std::string& changes, size_t max_chars = 48);
 
 // cells[algo] for one backend: one panel per algorithm, the fat boundary dashed and the
-// attachment solid (both red, as in the paper).
+// attachment solid (both red, as in the paper). Up to 4 panels in one row, more in rows of 4
+// (a suite's variants), the figure growing so each panel keeps its size.
 Figure HeatmapFigure(const std::string& backend,
                      const std::map<std::string, std::vector<HeatmapCell>, AlgoOrder>& cells,
                      const SceneOutline& outline);
