@@ -70,8 +70,9 @@ std::string ProgressLine(const SuiteConfig& suite, const SuiteJob& job, const Jo
   // launch: no rate (0, ETA unknown) until it is past start_step again.
   const long long since = t.step - start_step;
   const double rate = elapsed_s > 0 && since > 0 ? since / elapsed_s : 0;
-  const double eta = rate > 0 ? (suite.steps - t.step) / rate : NAN;
-  std::snprintf(buf, sizeof buf, "  %-28s %9lld/%lld steps  %7.0f steps/s  ETA %6.0f s  mean return %8.2f",
+  char eta[32] = "     ?";  // unknown until the job has a rate
+  if (rate > 0) std::snprintf(eta, sizeof eta, "%6.0f", (suite.steps - t.step) / rate);
+  std::snprintf(buf, sizeof buf, "  %-28s %9lld/%lld steps  %7.0f steps/s  ETA %s s  mean return %8.2f",
                 job.name().c_str(), t.step, suite.steps, rate, eta, t.mean_return);
   return buf;
 }

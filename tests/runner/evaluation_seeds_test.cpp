@@ -84,8 +84,11 @@ TEST(ProgressLine, NoNegativeRateWhileAResumedJobCutsBackToItsCheckpoint) {
   EXPECT_EQ(line.find("-"), line.find("bullet-ppo-seed0") + 6) << line;  // only the name's dashes
   EXPECT_EQ(line.find(" -"), std::string::npos) << line;
   EXPECT_NE(line.find(" 0 steps/s"), std::string::npos) << line;
+  EXPECT_NE(line.find("ETA      ? s"), std::string::npos) << line;  // not "nan"
   p.step = 2500;
-  EXPECT_NE(ProgressLine(suite, job, p, 1500, 10.0).find(" 100 steps/s"), std::string::npos);
+  const std::string later = ProgressLine(suite, job, p, 1500, 10.0);
+  EXPECT_NE(later.find(" 100 steps/s"), std::string::npos) << later;
+  EXPECT_NE(later.find("ETA      5 s"), std::string::npos) << later;  // (3000 - 2500) / 100
 }
 
 TEST(SuiteIsValid, ABadSuiteBuiltInCodeIsRefusedByTheJobNamingTheField) {
