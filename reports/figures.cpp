@@ -27,6 +27,7 @@ namespace {
 struct GridMetric {
   std::string name, title, caption, heading, cblabel;
   int column = 5;           // 1-based column of HeatmapCsv
+  double HeatmapCell::*value = &HeatmapCell::exposure;  // the same value in the cell
   double lo = 0, hi = 1;    // colour range
   bool bright_is_low = false;  // palette reversed: low values bright (e.g. near the tumour)
   std::string format;       // printf format of the cell labels
@@ -104,8 +105,18 @@ Figure GridHeatmap(const GridMetric& m, const std::string& backend,
     f.data[file] = HeatmapCsv(grid);
     const std::string q = GnuplotQuote(file);
     const std::string label = "sprintf(\"" + m.format + "\", " + col + ")";
+    // gnuplot skips a row with an empty value (a start from which no seed grasped has no grasp
+    // distance), and `with image` then infers a wrong grid or fails: such a panel draws its cells
+    // as boxes instead, leaving the empty ones blank.
+    std::ostringstream image;  // (a stream: GCC 12 warns falsely on long '+' chains, -Wrestrict)
+    if (std::any_of(grid.begin(), grid.end(), [&](const HeatmapCell& c) { return std::isnan(c.*m.value); })) {
+      image << "using 3:4:(" << FormatNumber(dx / 2) << "):(" << FormatNumber(dy / 2) << "):" << m.column
+            << " with boxxyerror fc palette fs solid 1.0 noborder notitle";
+    } else {
+      image << "using 3:4:" << m.column << " with image notitle";
+    }
     b << "set title " << GnuplotQuote("(" + PanelLetter(panel++) + ") " + AlgoLabel(algo)) << "\n"
-      << "plot " << q << " skip 1 using 3:4:" << m.column << " with image notitle, \\\n"
+      << "plot " << q << " skip 1 " << image.str() << ", \\\n"
       << "     " << q << " skip 1 using 3:4:(" << dark_cells << " ? " << label << " : \"\") "
       << "with labels left offset 0.3,-0.6 font \",8\" tc rgb \"white\" notitle, \\\n"
       << "     " << q << " skip 1 using 3:4:(" << dark_cells << " ? \"\" : " << label << ") "
@@ -149,6 +160,7 @@ Figure GraspHeatmapFigure(const std::string& backend,
   m.heading = "Grasp distance to the tumour by start position";
   m.cblabel = "grasp to tumour (mm)";
   m.column = 9;
+  m.value = &HeatmapCell::grasp_to_tumour_mm;
   m.lo = 0;
   m.hi = 40;
   m.bright_is_low = true;

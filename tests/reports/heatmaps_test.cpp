@@ -73,13 +73,26 @@ TEST(Heatmaps, GraspDistanceIsTheMeanOverTheSeedsThatGrasped) {
   EXPECT_EQ(t.columns[7], "grasp_rate");
   EXPECT_EQ(t.columns[8], "grasp_to_tumour_mm");
   EXPECT_EQ(t.rows[3][8], "15");
-  EXPECT_EQ(t.rows[5][8], "");  // never grasped: an empty cell, which gnuplot leaves blank
-  // The figure colours by that column, bright near the tumour.
+  EXPECT_EQ(t.rows[5][8], "");  // never grasped: an empty cell
+  // The figure colours by that column, bright near the tumour. gnuplot skips a row with an empty
+  // value, and `with image` then infers a wrong grid or fails ("Unexpected line of data in
+  // matrix"), so a panel with an empty cell draws boxes, one per cell, and leaves it blank.
   const Figure f = GraspHeatmapFigure("bullet", {{"ppo", cells}}, o);
   EXPECT_EQ(f.name, "grasp_heatmap-bullet");
-  EXPECT_NE(f.body.find("using 3:4:9 with image"), std::string::npos) << f.body;
+  EXPECT_EQ(f.body.find("with image"), std::string::npos) << f.body;
+  EXPECT_NE(f.body.find("using 3:4:(5.83333):(5):9 with boxxyerror fc palette"), std::string::npos) << f.body;
   EXPECT_NE(f.body.find("set cbrange [0:40]"), std::string::npos) << f.body;
   EXPECT_NE(f.body.find("0 \"#fde725\""), std::string::npos) << f.body;
+  TestDir dir;
+  EXPECT_EQ(RenderFigure(f, dir.path(), GnuplotOptions()), "");  // gnuplot draws it, no warnings
+  // Without an empty cell the panel is an image, as it always was.
+  std::vector<HeatmapCell> full = cells;
+  for (HeatmapCell& c : full) {
+    if (std::isnan(c.grasp_to_tumour_mm)) c.grasp_to_tumour_mm = 30;
+  }
+  const Figure g = GraspHeatmapFigure("bullet", {{"ppo", full}}, o);
+  EXPECT_NE(g.body.find("using 3:4:9 with image"), std::string::npos) << g.body;
+  EXPECT_EQ(g.body.find("boxxyerror"), std::string::npos) << g.body;
 }
 
 TEST(Heatmaps, MoreThanFourPanelsWrapIntoRowsOfFourThatKeepThePanelSize) {
