@@ -253,5 +253,21 @@ TEST(SuiteVariants, ScreenPresetIsOneBackendThreeSeedsWithValidation) {
   EXPECT_DOUBLE_EQ(s.LoadSuiteScene(s.Algorithm("gail-units-m")).task.observation_scale, 1.0);
 }
 
+// The screen's candidate at the paper's protocol: the paper preset's jobs plus the variant's.
+TEST(SuiteVariants, PaperCandidatesIsThePaperProtocolWithTheChosenVariant) {
+  const SuiteConfig paper = LoadSuite(SuitePath("paper"));
+  const SuiteConfig s = LoadSuite("data/suites/paper-candidates.yaml");
+  EXPECT_EQ(s.backends, paper.backends);
+  EXPECT_EQ(s.seeds, paper.seeds);
+  EXPECT_EQ(s.steps, paper.steps);
+  EXPECT_EQ(s.evaluation.nx, paper.evaluation.nx);
+  EXPECT_EQ(s.evaluation.ny, paper.evaluation.ny);
+  EXPECT_EQ(s.evaluation.all_backends, paper.evaluation.all_backends);
+  EXPECT_TRUE(s.evaluation.validation);
+  for (const SuiteJob& j : paper.Jobs()) EXPECT_EQ(s.Algorithm(j.algo).options.normalize, false) << j.name();
+  EXPECT_TRUE(s.Algorithm("gail-normalize").options.normalize);
+  EXPECT_EQ(s.Jobs().size(), paper.Jobs().size() + 2 * 3);
+}
+
 }  // namespace
 }  // namespace rb
