@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <regex>
 
+#include "retractbench/algorithms/options.h"
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
 
@@ -264,8 +265,23 @@ TEST(SuiteVariants, PaperCandidatesIsThePaperProtocolWithTheChosenVariant) {
   EXPECT_EQ(s.evaluation.ny, paper.evaluation.ny);
   EXPECT_EQ(s.evaluation.all_backends, paper.evaluation.all_backends);
   EXPECT_TRUE(s.evaluation.validation);
-  for (const SuiteJob& j : paper.Jobs()) EXPECT_EQ(s.Algorithm(j.algo).options.normalize, false) << j.name();
-  EXPECT_TRUE(s.Algorithm("gail-normalize").options.normalize);
+  EXPECT_EQ(s.scene_path, paper.scene_path);
+  EXPECT_EQ(s.demos_path, paper.demos_path);
+  EXPECT_EQ(s.episode_steps, paper.episode_steps);
+  // Every paper job is a job here with the very same training options and demonstrations, so
+  // this run's ppo and gail jobs are the paper preset rerun (RESULTS.md section 9 relies on it).
+  for (const SuiteJob& j : paper.Jobs()) {
+    const SuiteAlgorithm& ours = s.Algorithm(j.algo);
+    const SuiteAlgorithm& theirs = paper.Algorithm(j.algo);
+    EXPECT_EQ(TrainOptionsToYaml(ours.options), TrainOptionsToYaml(theirs.options)) << j.name();
+    EXPECT_EQ(ours.demos_path, theirs.demos_path) << j.name();
+    EXPECT_FALSE(ours.options.normalize) << j.name();
+  }
+  // The variant differs from gail in normalize alone.
+  TrainOptions candidate = s.Algorithm("gail-normalize").options;
+  EXPECT_TRUE(candidate.normalize);
+  candidate.normalize = false;
+  EXPECT_EQ(TrainOptionsToYaml(candidate), TrainOptionsToYaml(paper.Algorithm("gail").options));
   EXPECT_EQ(s.Jobs().size(), paper.Jobs().size() + 2 * 3);
 }
 
