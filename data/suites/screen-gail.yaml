@@ -1,0 +1,26 @@
+# Why GAIL forgets a learned retraction (docs/experiments.md, "Mechanism screens"): GAIL with
+# ML-Agents' input normaliser (the first screen's candidate, which learns and then loses the
+# retraction in some seeds) as the baseline, and one variant per candidate mechanism, on the
+# fast backend, 3 seeds, 2.5M steps (the losses seen so far came between 1.0M and 2.1M steps),
+# validation starts. Checkpoints are all kept, for checkpoint selection on validation and the
+# diagnostics. Relative paths are under data/.
+name: screen-gail
+scene: scenes/phantom-v1.yaml
+demos: demos/expert-35.csv
+backends: [bullet]
+seeds: [0, 1, 2]
+steps: 2500000
+algorithms:
+  gail:
+    hyperparameters: hyperparameters/retraction-gail.yaml
+    overrides: {normalize: true, keep_checkpoints: 1000}
+variants:
+  # The critic's scale: both reward strengths divided by 10 (the same 1:4 ratio), so returns
+  # are ten times smaller and PPO's value clip (epsilon, absolute) is loose relative to them.
+  gail-strength-0_1x: {algorithm: gail, overrides: {reward_signals: {extrinsic: {strength: 0.02}, gail: {strength: 0.08}}}}
+evaluation:
+  grid: [7, 7]
+  backends: training
+  greedy: false
+  repetitions: 1
+  validation: true

@@ -1,0 +1,25 @@
+# Why PPO parks short of p_T (docs/experiments.md, "Mechanism screens"): PPO's baseline and one
+# variant per candidate mechanism, on the fast backend, 3 seeds, 1.5M steps (the first screen's
+# length, so its baseline reruns the committed one bit for bit), the paper's 2500-step episodes,
+# validation starts. Checkpoints are all kept (keep_checkpoints does not change the numbers) so
+# the value-along-the-line diagnostic can read them. Relative paths are under data/.
+name: screen-ppo
+scene: scenes/phantom-v1.yaml
+demos: demos/expert-35.csv
+backends: [bullet]
+seeds: [0, 1, 2]
+steps: 1500000
+algorithms:
+  ppo:
+    hyperparameters: hyperparameters/retraction-ppo.yaml
+    overrides: {keep_checkpoints: 1000}
+variants:
+  # Exploration: no entropy bonus, and a fifth of ML-Agents' 5e-3 (the first screen tried 0.01).
+  ppo-beta-0: {algorithm: ppo, overrides: {beta: 0}}
+  ppo-beta-0_001: {algorithm: ppo, overrides: {beta: 0.001}}
+evaluation:
+  grid: [7, 7]
+  backends: training
+  greedy: false
+  repetitions: 1
+  validation: true
