@@ -15,9 +15,9 @@ add_library(rb_backends
   geometry.cpp
   parameters.cpp
   registry.cpp
-  bullet/bullet_tissue.cpp
-  bullet/xpbd_sheet.cpp
-  bullet/substep_loops.cpp
+  xpbd/xpbd_tissue.cpp
+  xpbd/xpbd_sheet.cpp
+  xpbd/substep_loops.cpp
   simbody/sheet_forces.cpp
 )
 # The Simbody backend's force loops (simbody/sheet_forces.cpp) vectorise only where GCC may
@@ -26,12 +26,12 @@ add_library(rb_backends
 # the same bits as one without.
 set_source_files_properties(simbody/sheet_forces.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
-# The Bullet backend's XPBD kernels: its AVX-512F path (target("avx512f"), which GCC lets use FMA)
+# The xpbd backend's XPBD kernels: its AVX-512F path (target("avx512f"), which GCC lets use FMA)
 # must not contract a * b + c, or it would differ from the SSE2 and scalar paths in the last bit.
 # The substep loops' select vectorises only without trapping math (no traps are used).
-set_source_files_properties(bullet/xpbd_sheet.cpp PROPERTIES
+set_source_files_properties(xpbd/xpbd_sheet.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
-set_source_files_properties(bullet/substep_loops.cpp PROPERTIES
+set_source_files_properties(xpbd/substep_loops.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
 
 # The Simbody backend is compiled as C++17: Simbody 3.7's index types (SimTK_DEFINE_UNIQUE_INDEX_TYPE)
@@ -57,4 +57,4 @@ target_link_libraries(rb_backends PUBLIC rb_scene rb_common Eigen3::Eigen PRIVAT
 # Developer tool: times one backend (settle, grasped env steps/s) and prints JSON.
 add_executable(rb_bench_backend tools/bench_backend.cpp)
 target_link_libraries(rb_bench_backend PRIVATE rb_backends nlohmann_json::nlohmann_json)
-target_include_directories(rb_bench_backend PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # bullet/bullet_tissue.h
+target_include_directories(rb_bench_backend PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # xpbd/xpbd_tissue.h

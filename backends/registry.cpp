@@ -1,6 +1,6 @@
 #include <functional>
 
-#include "bullet/bullet_tissue.h"
+#include "xpbd/xpbd_tissue.h"
 #include "simbody/simbody_tissue.h"
 #include "retractbench/backends/backend_names.h"
 #include "retractbench/backends/tissue.h"
@@ -17,7 +17,7 @@ struct BackendEntry {
 
 // The one list of backends. Adding a backend = one line here (docs/backends.md).
 const BackendEntry kBackends[] = {
-    {"bullet", &BulletParameterSpecs, &MakeBulletTissue},
+    {"xpbd", &XpbdParameterSpecs, &MakeXpbdTissue},
     {"simbody", &SimbodyParameterSpecs, &MakeSimbodyTissue},
 };
 

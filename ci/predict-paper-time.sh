@@ -8,7 +8,7 @@
 #   evaluation `eval` of the warm-started PPO policy (it parks grasped until the 2500-step
 #              truncation, as the paper run's PPO policies do) on a small grid on each backend:
 #              CPU seconds per episode, scaled to 49 starts.
-# Each job then costs 4M / rate + 49 x (episode on Bullet + episode on Simbody); the jobs are
+# Each job then costs 4M / rate + 49 x (episode on xpbd + episode on Simbody); the jobs are
 # list-scheduled in the suite's order on 2 workers, each worth one uncontended core (rates are
 # per CPU second, so a shared machine does not bias them). Not included: a job's frames and
 # policy field (one more episode and a few hundred network evaluations) and the report.
@@ -44,7 +44,7 @@ fi
 field() { grep -o "\"$1\":[-0-9.eE+]*" "$2" | head -1 | cut -d: -f2; }
 
 measure() {
-  for backend in bullet simbody; do
+  for backend in xpbd simbody; do
     for algo in ppo gail; do
       keep=()
       [ "$algo" = ppo ] && keep=(--out "$OUT/run-$backend")
@@ -53,9 +53,9 @@ measure() {
         --steps "$STEPS" --json "${keep[@]}" > "$OUT/train-$backend-$algo.json"
     done
   done
-  for backend in bullet simbody; do
-    echo "eval --run (bullet ppo) --backend $backend --grid $GRID ..." >&2
-    /usr/bin/time -f '%U %S' -o "$OUT/eval-$backend.time" nice "$BIN" eval --run "$OUT/run-bullet" \
+  for backend in xpbd simbody; do
+    echo "eval --run (xpbd ppo) --backend $backend --grid $GRID ..." >&2
+    /usr/bin/time -f '%U %S' -o "$OUT/eval-$backend.time" nice "$BIN" eval --run "$OUT/run-xpbd" \
       --backend "$backend" --grid "$GRID" --json > "$OUT/eval-$backend.json"
   done
 }
@@ -63,7 +63,7 @@ measure() {
 
 echo "backend algo env_steps_per_cpu_s grasped_step_fraction physics inference trajectory update other train_h_per_job"
 declare -A rate
-for backend in bullet simbody; do
+for backend in xpbd simbody; do
   for algo in ppo gail; do
     f="$OUT/train-$backend-$algo.json"
     rate[$backend-$algo]=$(field env_steps_per_cpu_s "$f")
@@ -76,7 +76,7 @@ for backend in bullet simbody; do
 done
 echo "backend eval_cpu_s_per_episode mean_episode_steps eval_min_per_job_per_backend"
 declare -A episode
-for backend in bullet simbody; do
+for backend in xpbd simbody; do
   starts=$(field starts "$OUT/eval-$backend.json")
   steps=$(grep -o '"steps":[0-9]*' "$OUT/eval-$backend.json" | cut -d: -f2 | awk '{s += $1} END {print s}')
   episode[$backend]=$(awk -v s="$starts" '{print ($1 + $2) / s}' "$OUT/eval-$backend.time")
@@ -87,8 +87,8 @@ done
 # Jobs in the suite's order, each to the worker that frees first. Per job: its CPU seconds and
 # the part of them outside the physics (training's non-physics shares; the evaluation counts as
 # physics, which it almost all is), to tell how much faster the physics must get for 2 hours.
-eval_s=$(awk -v a="${episode[bullet]}" -v b="${episode[simbody]}" -v n=$START_COUNT 'BEGIN {print n * (a + b)}')
-for backend in bullet simbody; do
+eval_s=$(awk -v a="${episode[xpbd]}" -v b="${episode[simbody]}" -v n=$START_COUNT 'BEGIN {print n * (a + b)}')
+for backend in xpbd simbody; do
   for algo in ppo gail; do
     learner=$(awk -v p="$(field physics_share "$OUT/train-$backend-$algo.json")" 'BEGIN {print 1 - p}')
     for seed in 0 1 2; do

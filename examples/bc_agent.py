@@ -2,7 +2,7 @@
 """Behaviour cloning with DAgger (Ross et al., AISTATS 2011) on the retraction task, in torch,
 scored on the suite's 49-start grid by retractbench.evaluate():
 
-    PYTHONPATH=build/python python3 examples/bc_agent.py --out runs/quick/bullet-bc-seed0
+    PYTHONPATH=build/python python3 examples/bc_agent.py --out runs/quick/xpbd-bc-seed0
     ./build/suite/retractbench report runs/quick --out runs/quick/report
 
 Round 0 records the scripted expert (env.expert_action()); every later round lets the network
@@ -78,13 +78,13 @@ def train(policy, obs, actions, epochs, rng):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--backend", default="bullet", help="training and evaluation backend")
+    p.add_argument("--backend", default="xpbd", help="training and evaluation backend")
     p.add_argument("--steps", type=int, default=4000, help="environment steps of training, all rounds")
     p.add_argument("--rounds", type=int, default=4, help="DAgger rounds (round 0: the expert acts)")
     p.add_argument("--epochs", type=int, default=40, help="passes over the data after each round")
     p.add_argument("--episode-steps", type=int, default=400, help="episode limit while training")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--out", default="runs/bullet-bc-seed0", help="run folder evaluate() writes")
+    p.add_argument("--out", default="runs/xpbd-bc-seed0", help="run folder evaluate() writes")
     p.add_argument("--name", default="bc", help="the policy's name in the report")
     p.add_argument("--grid", default=None, help="NXxNY evaluation grid (default: the scene's 7x7)")
     p.add_argument("--eval-episode-steps", type=int, default=None,

@@ -2,7 +2,7 @@
 """A policy process for `retractbench eval --policy-cmd` (the JSON-lines protocol of
 docs/python.md), in plain Python without the retractbench module:
 
-    retractbench eval --policy-cmd "python3 examples/jsonl_policy.py" --out runs/bullet-descend-seed0 --name descend
+    retractbench eval --policy-cmd "python3 examples/jsonl_policy.py" --out runs/xpbd-descend-seed0 --name descend
 
 It descends until the gripper closes, then heads for the target p_T: the "attachment" policy
 of docs/task.md, written against the observation alone (cm; index 11 is the gripper)."""

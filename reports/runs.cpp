@@ -346,7 +346,7 @@ std::vector<RunRecord> LoadRuns(const fs::path& runs_dir, const SceneOutline& ou
   }
   if (dirs.empty()) {
     throw Error(runs_dir.string() +
-                ": no run folders (expected sub-folders like bullet-ppo-seed1/ with manifest.json)");
+                ": no run folders (expected sub-folders like xpbd-ppo-seed1/ with manifest.json)");
   }
   std::sort(dirs.begin(), dirs.end());  // directory order is arbitrary; the report is not
   std::vector<RunRecord> runs;

@@ -1,7 +1,7 @@
 // rb_bench_backend: times one tissue backend on the default flap and prints one JSON object.
 //
 //   rb_bench_backend --backend simbody [--set substeps=8 ...] [--seconds 2] [--scene FILE]
-//   rb_bench_backend --backend bullet --xpbd-kernels avx2     # force a SIMD path (xpbd_sheet.h)
+//   rb_bench_backend --backend xpbd --xpbd-kernels avx2     # force a SIMD path (xpbd_sheet.h)
 //
 // Protocol (the same for every backend): build and settle (wall time = settle_s); then repeat
 // until --seconds of stepping have passed: restore the rest state, grasp the nodes within the
@@ -19,7 +19,7 @@
 #include <limits>
 #include <string>
 
-#include "bullet/bullet_tissue.h"
+#include "xpbd/xpbd_tissue.h"
 #include "retractbench/backends/geometry.h"
 #include "retractbench/backends/tissue.h"
 #include "retractbench/common/error.h"
@@ -39,7 +39,7 @@ double CpuSeconds() {
 }
 
 int Run(int argc, char** argv) {
-  std::string backend = "bullet";
+  std::string backend = "xpbd";
   std::filesystem::path scene_path = rb::DefaultScenePath();
   double seconds = 2;
   std::vector<std::pair<std::string, double>> overrides;
@@ -78,10 +78,10 @@ int Run(int argc, char** argv) {
   if (kernels.empty()) {
     tissue = rb::MakeBackend(backend, scene, params);
   } else {
-    if (backend != "bullet") throw rb::Error("--xpbd-kernels: only for --backend bullet");
-    rb::BulletOptions options;
+    if (backend != "xpbd") throw rb::Error("--xpbd-kernels: only for --backend xpbd");
+    rb::XpbdOptions options;
     options.kernels = rb::ParseXpbdKernels(kernels);
-    tissue = rb::MakeBulletTissue(scene, params, options);
+    tissue = rb::MakeXpbdTissue(scene, params, options);
     tissue->Settle();
   }
   const double settle_s = Seconds(t0, Clock::now());

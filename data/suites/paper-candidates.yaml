@@ -7,7 +7,7 @@
 name: paper-candidates
 scene: scenes/phantom-v1.yaml
 demos: demos/expert-35.csv
-backends: [bullet, simbody]
+backends: [xpbd, simbody]
 seeds: [0, 1, 2]
 steps: 4000000
 algorithms:

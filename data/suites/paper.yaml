@@ -4,7 +4,7 @@
 name: paper
 scene: scenes/phantom-v1.yaml
 demos: demos/expert-35.csv
-backends: [bullet, simbody]
+backends: [xpbd, simbody]
 seeds: [0, 1, 2]
 steps: 4000000
 algorithms:

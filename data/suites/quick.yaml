@@ -4,7 +4,7 @@
 name: quick
 scene: scenes/phantom-v1.yaml
 demos: demos/expert-35.csv
-backends: [bullet, simbody]
+backends: [xpbd, simbody]
 seeds: [0, 1]
 steps: 30000                # environment steps per training
 episode_steps: 600          # shorter episodes than the paper's 2500, so evaluation stays quick

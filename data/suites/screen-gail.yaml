@@ -7,7 +7,7 @@
 name: screen-gail
 scene: scenes/phantom-v1.yaml
 demos: demos/expert-35.csv
-backends: [bullet]
+backends: [xpbd]
 seeds: [0, 1, 2]
 steps: 2500000
 algorithms:

@@ -6,7 +6,7 @@
 name: screen
 scene: scenes/phantom-v1.yaml
 demos: demos/expert-35.csv
-backends: [bullet]
+backends: [xpbd]
 seeds: [0, 1, 2]
 steps: 1500000
 algorithms:

@@ -1,7 +1,7 @@
 """retractbench: the soft-tissue retraction task of Pore et al. (ISMR 2021) for Python agents.
 
     import retractbench
-    env = retractbench.make("Retraction-v0", backend="bullet")
+    env = retractbench.make("Retraction-v0", backend="xpbd")
     obs, info = env.reset(seed=0)
     obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
 

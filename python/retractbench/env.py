@@ -66,7 +66,7 @@ class RetractionEnv(_Base):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
 
-    def __init__(self, backend="bullet", max_episode_steps=None, render_mode=None, scene="",
+    def __init__(self, backend="xpbd", max_episode_steps=None, render_mode=None, scene="",
                  parameters="", measure_exposure=True):
         _check_options(backend, max_episode_steps)
         if render_mode not in (None, "rgb_array"):
@@ -149,7 +149,7 @@ class RetractionEnv(_Base):
 
 
 def make(env_id=ENV_ID, **kwargs):
-    """retractbench.make("Retraction-v0", backend="bullet", max_episode_steps=None,
+    """retractbench.make("Retraction-v0", backend="xpbd", max_episode_steps=None,
     render_mode=None)."""
     if env_id != ENV_ID:
         raise ValueError(f"unknown environment id {env_id!r} (expected {ENV_ID!r})")

@@ -9,7 +9,7 @@ from . import _core
 from .env import _check_options, action_from
 
 
-def evaluate(policy, out, backend="bullet", name="external", grid=None, episode_steps=None, seed=0,
+def evaluate(policy, out, backend="xpbd", name="external", grid=None, episode_steps=None, seed=0,
              train_steps=0, scene="", details=None):
     """Runs `policy(observation) -> action` (observation: float64[12]; action: 3 branch indices
     in {0, 1, 2}) once from every start of the evaluation grid (the paper's 7x7 = 49 starts by

@@ -33,7 +33,7 @@ class RetractionVectorEnv(_Base):
 
     metadata = {"render_modes": [], "autoreset_mode": _autoreset_mode()}
 
-    def __init__(self, num_envs=1, backend="bullet", max_episode_steps=None, num_threads=0, scene="",
+    def __init__(self, num_envs=1, backend="xpbd", max_episode_steps=None, num_threads=0, scene="",
                  parameters="", measure_exposure=True):
         _check_options(backend, max_episode_steps)
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or not 1 <= num_envs <= 4096:
@@ -92,7 +92,7 @@ class RetractionVectorEnv(_Base):
 
 
 def make_vec(env_id=ENV_ID, num_envs=1, **kwargs):
-    """retractbench.make_vec("Retraction-v0", num_envs=N, backend="bullet", num_threads=0, ...)."""
+    """retractbench.make_vec("Retraction-v0", num_envs=N, backend="xpbd", num_threads=0, ...)."""
     if env_id != ENV_ID:
         raise ValueError(f"unknown environment id {env_id!r} (expected {ENV_ID!r})")
     return RetractionVectorEnv(num_envs=num_envs, **kwargs)

@@ -19,7 +19,7 @@
 namespace rb::py {
 
 struct EnvOptions {
-  std::string backend = "bullet";  // a name of BackendNames()
+  std::string backend = "xpbd";  // a name of BackendNames()
   std::string scene;               // scene YAML; empty: data/scenes/phantom-v1.yaml
   std::string parameters;          // backend parameters YAML; empty: data/calibration/<backend>.yaml
   int max_episode_steps = 0;       // truncation; 0: the scene's task.max_steps (2500)

@@ -8,10 +8,10 @@ rm -rf "$work"
 mkdir -p "$work"
 "$fake" "$work/runs" --steps 20000 --seeds 1 --no-frames > /dev/null
 "$python" examples/bc_agent.py --steps 1500 --rounds 3 --epochs 30 --eval-episode-steps 400 \
-  --out "$work/runs/bullet-bc-seed0" | tee "$work/log.txt"
+  --out "$work/runs/xpbd-bc-seed0" | tee "$work/log.txt"
 grep -q "ATE" "$work/log.txt"
 "$exe" report "$work/runs" --out "$work/report" --no-render --resamples 200 > /dev/null
 for algo in ppo gail bc; do
-  grep -q "^bullet,$algo," "$work/report/tables/ate.csv" || { echo "no $algo row in ate.csv"; exit 1; }
+  grep -q "^xpbd,$algo," "$work/report/tables/ate.csv" || { echo "no $algo row in ate.csv"; exit 1; }
 done
 echo "example: ok"

@@ -15,7 +15,7 @@ DOWN = [0, 0, 1]
 
 @pytest.fixture(scope="module")
 def env():
-    e = retractbench.make("Retraction-v0", backend="bullet")
+    e = retractbench.make("Retraction-v0", backend="xpbd")
     yield e
     e.close()
 
@@ -65,7 +65,7 @@ def test_reset_start_option(env):
 
 
 def test_step_types_and_truncation():
-    env = retractbench.make("Retraction-v0", backend="bullet", max_episode_steps=5)
+    env = retractbench.make("Retraction-v0", backend="xpbd", max_episode_steps=5)
     env.reset(seed=0)
     for t in range(5):
         obs, reward, terminated, truncated, info = env.step(np.array([0, 0, 0]))
@@ -115,8 +115,8 @@ def test_bad_arguments():
     with pytest.raises(ValueError, match="unknown environment id"):
         retractbench.make("Retraction-v1")
     with pytest.raises(ValueError, match="max_episode_steps"):
-        retractbench.make(backend="bullet", max_episode_steps=0)
-    env = retractbench.make(backend="bullet")
+        retractbench.make(backend="xpbd", max_episode_steps=0)
+    env = retractbench.make(backend="xpbd")
     with pytest.raises(RuntimeError, match="before reset"):
         env.step([0, 0, 0])
     env.reset(seed=0)
@@ -133,11 +133,11 @@ def test_bad_arguments():
     with pytest.raises(ValueError, match="seed"):
         env.reset(seed=-1)
     with pytest.raises(ValueError, match="render_mode"):
-        retractbench.make(backend="bullet", render_mode="human")
+        retractbench.make(backend="xpbd", render_mode="human")
 
 
 def _grasped_env():
-    env = retractbench.make(backend="bullet")
+    env = retractbench.make(backend="xpbd")
     env.reset(options={"start_mm": [-15, 0, 50]})
     while True:
         _, _, _, _, info = env.step(DOWN)
@@ -168,7 +168,7 @@ def test_pickle_and_state_resume_bit_for_bit():
     assert _rollout(clone, 20) == expected
     assert _rollout(deep, 20) == expected
     # set_state on another environment of the same options, after it did something else.
-    other = retractbench.make(backend="bullet")
+    other = retractbench.make(backend="xpbd")
     other.reset(seed=9)
     other.step([0, 0, 0])
     other.set_state(state)
@@ -182,9 +182,9 @@ def test_pickle_and_state_resume_bit_for_bit():
 
 
 def test_set_state_refuses_other_options_and_garbage():
-    env = retractbench.make(backend="bullet", max_episode_steps=10)
+    env = retractbench.make(backend="xpbd", max_episode_steps=10)
     env.reset(seed=0)
-    other = retractbench.make(backend="bullet")
+    other = retractbench.make(backend="xpbd")
     with pytest.raises(ValueError, match="other options"):
         other.set_state(env.get_state())
     with pytest.raises(ValueError, match="get_state"):

@@ -21,8 +21,8 @@ def _branch(delta_mm):
 
 
 @pytest.mark.parametrize("backend,policy,start", [
-    ("bullet", "expert", (20.0, 0.0, 50.0)),
-    ("bullet", "attachment", (-10.0, 10.0, 50.0)),
+    ("xpbd", "expert", (20.0, 0.0, 50.0)),
+    ("xpbd", "attachment", (-10.0, 10.0, 50.0)),
     ("simbody", "expert", (20.0, 0.0, 50.0)),
 ])
 def test_module_equals_episode_command(exe, tmp_path, backend, policy, start):

@@ -12,10 +12,10 @@ import jsonl_policy
 
 
 def test_evaluate_equals_policy_cmd(exe, tmp_path):
-    out = tmp_path / "bullet-descend-seed0"
-    e = retractbench.evaluate(jsonl_policy.act, out, backend="bullet", name="descend", grid="2x2",
+    out = tmp_path / "xpbd-descend-seed0"
+    e = retractbench.evaluate(jsonl_policy.act, out, backend="xpbd", name="descend", grid="2x2",
                               episode_steps=40, train_steps=10)
-    assert e["starts"] == 4 and e["backend"] == "bullet"
+    assert e["starts"] == 4 and e["backend"] == "xpbd"
     m = json.loads((out / "manifest.json").read_text())
     assert m["algo"] == "descend" and m["steps"] == 10 and m["external"] == {"source": "python"}
     cmd_out = tmp_path / "cmd"
@@ -29,7 +29,7 @@ def test_evaluate_equals_policy_cmd(exe, tmp_path):
 
 
 def test_evaluate_bad_policies_write_nothing(tmp_path):
-    out = tmp_path / "bullet-bad-seed0"
+    out = tmp_path / "xpbd-bad-seed0"
     with pytest.raises(ValueError, match=r"policy's action: expected shape \(3,\)"):
         retractbench.evaluate(lambda obs: [0, 0], out, grid="1x1", episode_steps=3)
     with pytest.raises(ValueError, match=r"\{0, 1, 2\}"):

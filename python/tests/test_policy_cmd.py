@@ -21,19 +21,19 @@ def _script(tmp_path, body):
 
 
 def test_policy_cmd_writes_a_run_folder(exe, tmp_path):
-    out = tmp_path / "runs" / "bullet-descend-seed0"
+    out = tmp_path / "runs" / "xpbd-descend-seed0"
     r = run([exe, "eval", "--policy-cmd", POLICY, "--out", str(out), "--name", "descend",
              "--train-steps", "123", "--json"] + FAST)
     assert r.returncode == 0, r.stderr
     j = json.loads(r.stdout)
-    assert j["backend"] == "bullet" and j["starts"] == 9 and len(j["per_start"]) == 9
-    assert sorted(os.listdir(out)) == ["config.yaml", "episodes.csv", "evaluation-bullet.json",
+    assert j["backend"] == "xpbd" and j["starts"] == 9 and len(j["per_start"]) == 9
+    assert sorted(os.listdir(out)) == ["config.yaml", "episodes.csv", "evaluation-xpbd.json",
                                        "manifest.json", "updates.csv"]
     m = json.loads((out / "manifest.json").read_text())
     assert m["algo"] == "descend" and m["task"] == "retraction" and m["finished"] is True
     assert m["steps"] == 123 and m["max_episode_steps"] == 80
     assert m["external"] == {"command": POLICY, "protocol": 1}
-    assert json.loads((out / "evaluation-bullet.json").read_text()) == j
+    assert json.loads((out / "evaluation-xpbd.json").read_text()) == j
     # The descending policy grasps from the grid's centre (10, 0) mm, above the tumour.
     assert j["per_start"][4]["start_mm"][:2] == pytest.approx([10.0, 0.0]) and j["per_start"][4]["grasped"]
     assert all(1 <= s["steps"] <= 80 for s in j["per_start"])
@@ -54,7 +54,7 @@ def test_report_shows_external_beside_ppo_and_gail(exe, tmp_path, source_dir):
                           os.path.join(os.path.dirname(os.path.dirname(exe)), "tests", "support", "make_fake_runs"))
     r = run([fake, str(runs), "--steps", "20000", "--seeds", "1", "--no-frames"])
     assert r.returncode == 0, r.stderr
-    r = run([exe, "eval", "--policy-cmd", POLICY, "--out", str(runs / "bullet-descend-seed0"),
+    r = run([exe, "eval", "--policy-cmd", POLICY, "--out", str(runs / "xpbd-descend-seed0"),
              "--name", "descend", "--episode-steps", "30"], timeout=300)
     assert r.returncode == 0, r.stderr
     report = tmp_path / "report"
@@ -64,8 +64,8 @@ def test_report_shows_external_beside_ppo_and_gail(exe, tmp_path, source_dir):
     ate = (report / "tables" / "ate.csv").read_text()
     rows = [line.split(",") for line in ate.splitlines()[1:]]
     algos = {(row[0], row[1]) for row in rows}
-    assert {("bullet", "ppo"), ("bullet", "gail"), ("bullet", "descend")} <= algos, ate
-    assert (report / "figures" / "exposure_heatmap-bullet-descend.csv").exists()
+    assert {("xpbd", "ppo"), ("xpbd", "gail"), ("xpbd", "descend")} <= algos, ate
+    assert (report / "figures" / "exposure_heatmap-xpbd-descend.csv").exists()
 
 
 @pytest.mark.parametrize("body,message", [
@@ -87,7 +87,7 @@ def test_report_shows_external_beside_ppo_and_gail(exe, tmp_path, source_dir):
     ("time.sleep(60)\n", "no reply within 1 s"),
 ])
 def test_misbehaving_policy_fails_cleanly(exe, tmp_path, body, message):
-    out = tmp_path / "runs" / "bullet-bad-seed0"
+    out = tmp_path / "runs" / "xpbd-bad-seed0"
     r = run([exe, "eval", "--policy-cmd", _script(tmp_path, body), "--out", str(out), "--name", "bad",
              "--policy-timeout", "1"] + FAST, timeout=60)
     assert r.returncode == 2, (r.returncode, r.stderr)
@@ -102,7 +102,7 @@ def test_policy_that_exits_nonzero_after_the_evaluation_fails(exe, tmp_path):
             "    m = json.loads(line)\n"
             "    if m['type'] == 'act': print(json.dumps({'action': [0, 0, 0]}), flush=True)\n"
             "sys.exit(4)\n")
-    out = tmp_path / "bullet-late-seed0"
+    out = tmp_path / "xpbd-late-seed0"
     r = run([exe, "eval", "--policy-cmd", _script(tmp_path, body), "--out", str(out), "--name", "late",
              "--grid", "1x1", "--episode-steps", "3"])
     assert r.returncode == 2 and "exited with status 4 after the evaluation" in r.stderr, r.stderr

@@ -9,12 +9,12 @@ import retractbench
 
 def test_vector_matches_single_envs_and_next_step_autoreset():
     n, limit = 3, 4
-    vec = retractbench.make_vec("Retraction-v0", num_envs=n, backend="bullet", max_episode_steps=limit,
+    vec = retractbench.make_vec("Retraction-v0", num_envs=n, backend="xpbd", max_episode_steps=limit,
                                 num_threads=2)
     assert vec.num_envs == n and vec.num_threads == 2
     assert vec.single_observation_space.shape == (12,)
     assert vec.observation_space.shape == (n, 12) and vec.action_space.shape == (n, 3)
-    singles = [retractbench.make(backend="bullet", max_episode_steps=limit) for _ in range(n)]
+    singles = [retractbench.make(backend="xpbd", max_episode_steps=limit) for _ in range(n)]
 
     obs, info = vec.reset(seed=7)
     assert obs.shape == (n, 12) and obs.dtype == np.float64
@@ -50,7 +50,7 @@ def test_vector_bad_arguments():
         retractbench.make_vec(num_envs=0)
     with pytest.raises(ValueError, match="unknown backend"):
         retractbench.make_vec(num_envs=2, backend="physx")
-    vec = retractbench.make_vec(num_envs=2, backend="bullet", max_episode_steps=3)
+    vec = retractbench.make_vec(num_envs=2, backend="xpbd", max_episode_steps=3)
     with pytest.raises(RuntimeError, match="reset"):
         vec.step(np.zeros((2, 3), dtype=np.int64))
     vec.reset(seed=0)
@@ -66,7 +66,7 @@ def test_vector_bad_arguments():
 def test_vector_success_measures_exposure_in_worker_threads():
     # The expert's episode from (20, 0, 50) mm, recorded on a single environment, replayed on two
     # vector environments: same termination step and the same TE, rendered in the worker threads.
-    single = retractbench.make(backend="bullet")
+    single = retractbench.make(backend="xpbd")
     single.reset(options={"start_mm": [20, 0, 50]})
     actions = []
     while True:
@@ -76,7 +76,7 @@ def test_vector_success_measures_exposure_in_worker_threads():
         if terminated or truncated:
             break
     assert terminated and 0 < info["exposure"] <= 1
-    vec = retractbench.make_vec(num_envs=2, backend="bullet", num_threads=2)
+    vec = retractbench.make_vec(num_envs=2, backend="xpbd", num_threads=2)
     vec.reset(options={"start_mm": [[20, 0, 50], [20, 0, 50]]})
     for t, a in enumerate(actions):
         _, _, term, trunc, vinfo = vec.step(np.stack([a, a]))

@@ -2,7 +2,7 @@
 """Throughput of make_vec(N) against N single environments stepped from Python, with the fat
 grasped (the expensive phase) and in free motion (docs/PERFORMANCE.md, "Python module").
 
-    PYTHONPATH=build/python python3 python/tools/bench_vec.py --backend bullet --envs 2 --steps 300
+    PYTHONPATH=build/python python3 python/tools/bench_vec.py --backend xpbd --envs 2 --steps 300
 
 Grasped: every environment starts above the fat at x = 0..10 mm, descends until the gripper
 closes, then moves up and down in turn (it stays grasped); the timed steps are those. Free: the
@@ -50,7 +50,7 @@ def timed(fn, steps):
 
 def main():
     p = argparse.ArgumentParser()
-    p.add_argument("--backend", default="bullet")
+    p.add_argument("--backend", default="xpbd")
     p.add_argument("--envs", type=int, default=2)
     p.add_argument("--threads", type=int, default=0, help="make_vec worker threads (0: one per core)")
     p.add_argument("--steps", type=int, default=300, help="timed steps per environment")

@@ -1,5 +1,5 @@
 // rb_render_bench: how long one tumour-exposure measurement takes (docs/PERFORMANCE.md), on the
-// settled Bullet flap and after a scripted retraction near the tumour.
+// settled xpbd flap and after a scripted retraction near the tumour.
 //   rb_render_bench [--iterations N] [--png DIR]
 #include <chrono>
 #include <cmath>
@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
   }
   try {
     const rb::Scene scene = rb::LoadScene(rb::DefaultScenePath());
-    auto backend = rb::MakeBackend("bullet", scene);
+    auto backend = rb::MakeBackend("xpbd", scene);
     const auto t0 = Clock::now();
     rb::Renderer renderer(scene);
     const auto t1 = Clock::now();

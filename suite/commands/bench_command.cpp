@@ -12,7 +12,7 @@ namespace rb {
 
 void AddBenchCommand(CLI::App& app) {
   struct Options {
-    std::string backend = "bullet", scene, params;
+    std::string backend = "xpbd", scene, params;
     bool json = false;
     EnvBenchmarkOptions env;
   };
@@ -29,7 +29,7 @@ void AddBenchCommand(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(1, 10'000'000));
   env->add_flag("--json", opt->json, "Print one JSON object on stdout");
   struct TrainBenchOptions {
-    std::string task = "retraction", algo = "ppo", backend = "bullet", out;
+    std::string task = "retraction", algo = "ppo", backend = "xpbd", out;
     long long steps = 100'000;
     std::uint64_t seed = 0;
     bool json = false, from_scratch = false;

@@ -17,7 +17,7 @@ void AddGenerate(CLI::App& demos) {
   struct Options {
     int count = 35;
     std::uint64_t seed = 1;
-    std::string backend = "bullet", out, scene, params;
+    std::string backend = "xpbd", out, scene, params;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = demos.add_subcommand("generate", "Record the human-like scripted expert");
@@ -53,7 +53,7 @@ void AddImport(CLI::App& demos) {
 
   struct DvrkOptions {
     std::vector<std::string> csv;
-    std::string registration, out, backend = "bullet", scene, params;
+    std::string registration, out, backend = "xpbd", scene, params;
     double step_s = 0;
     bool json = false;
   };
@@ -95,7 +95,7 @@ void AddImport(CLI::App& demos) {
   });
 
   struct MlOptions {
-    std::string file, out, backend = "bullet", scene, params;
+    std::string file, out, backend = "xpbd", scene, params;
     double units_per_m = 100;
     bool json = false;
   };

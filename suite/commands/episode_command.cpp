@@ -57,7 +57,7 @@ std::unique_ptr<TaskPolicy> MakePolicyFromOption(const std::string& policy, bool
 
 void AddEpisodeCommand(CLI::App& app) {
   struct Options {
-    std::string backend = "bullet", policy = "expert", start = "20,0,50", scene, params, render, trace;
+    std::string backend = "xpbd", policy = "expert", start = "20,0,50", scene, params, render, trace;
     bool json = false, greedy = false;
     std::uint64_t seed = 0;
   };

@@ -37,12 +37,12 @@ void AddEvalCommand(CLI::App& app) {
   auto* cmd_opt = cmd->add_option("--policy-cmd", opt->policy_cmd,
                                   "Shell command of an external policy (JSON lines on stdin/stdout, docs/python.md)");
   run_opt->excludes(cmd_opt);
-  cmd->add_option("--backend", opt->backend, "Backend to evaluate on (default: the training one; bullet for --policy-cmd)");
+  cmd->add_option("--backend", opt->backend, "Backend to evaluate on (default: the training one; xpbd for --policy-cmd)");
   cmd->add_option("--grid", opt->grid, "NXxNY start grid (default: the scene's, 7x7)");
   cmd->add_option("--seed", opt->seed, "Seed of the action sampling (episode i: seed + i)")->capture_default_str();
   cmd->add_flag("--greedy", opt->greedy, "Most probable action instead of sampling (--run)");
   cmd->add_flag("--force", opt->force, "--run: replace an evaluation file the suite wrote");
-  cmd->add_option("--out", opt->out, "--policy-cmd: the run folder to write, e.g. runs/bullet-mine-seed0");
+  cmd->add_option("--out", opt->out, "--policy-cmd: the run folder to write, e.g. runs/xpbd-mine-seed0");
   cmd->add_option("--name", opt->name, "--policy-cmd: the policy's name in the report (lower-case letters, digits, _ and -)")
       ->capture_default_str();
   cmd->add_option("--policy-timeout", opt->policy_timeout, "--policy-cmd: seconds allowed per reply")
@@ -60,7 +60,7 @@ void AddEvalCommand(CLI::App& app) {
       ExternalRunOptions run;
       run.out = opt->out;
       run.name = opt->name;
-      run.backend = opt->backend.empty() ? "bullet" : opt->backend;
+      run.backend = opt->backend.empty() ? "xpbd" : opt->backend;
       run.grid = opt->grid;
       run.episode_steps = opt->episode_steps;
       run.seed = opt->seed;

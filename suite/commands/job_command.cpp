@@ -17,7 +17,7 @@ void AddJobCommand(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("job", "Run one job of a suite (used by the executors)");
   cmd->add_option("--suite", opt->suite, "Suite YAML")->required();
-  cmd->add_option("--job", opt->job, "Job name, e.g. bullet-ppo-seed0");
+  cmd->add_option("--job", opt->job, "Job name, e.g. xpbd-ppo-seed0");
   cmd->add_option("--index", opt->index, "Job index (a Slurm array task id)");
   cmd->add_option("--runs", opt->runs, "Folder of run folders")->required()->check(WritableDirectory());
   cmd->callback([opt] {

@@ -12,7 +12,7 @@ namespace rb {
 // overview with the scene camera's view inset, plus the annotated exposure image and a montage.
 void AddRenderCommand(CLI::App& app) {
   struct Options {
-    std::string backend = "bullet", policy = "expert", start = "20,0,50", scene, params,
+    std::string backend = "xpbd", policy = "expert", start = "20,0,50", scene, params,
                 out = "frames";
     std::uint64_t seed = 0;
   };

@@ -19,7 +19,7 @@ namespace rb {
 namespace {
 
 struct TrainCommandOptions {
-  std::string task = "retraction", algo = "ppo", backend = "bullet", out, demos, hyper;
+  std::string task = "retraction", algo = "ppo", backend = "xpbd", out, demos, hyper;
   std::uint64_t seed = 0;
   long long steps = 0;  // 0: the preset's max_steps
   bool json = false;

@@ -182,7 +182,7 @@ TEST_P(Conformance, ExtremeStretchStaysFinite) {
     t->Step(tip);
   }
   // Far past the tear strain (1.0): several hundred per cent, the range the task's slip limit
-  // (12) is there to bound. (A stiffer membrane spreads the pull: Bullet's XPBD sheet reaches
+  // (12) is there to bound. (A stiffer membrane spreads the pull: the xpbd sheet reaches
   // ~4.3, Simbody's ~6.)
   EXPECT_GT(MaxStrain(t->lattice(), t->positions()), 3.0) << "the pull should be extreme";
   for (const auto& p : t->positions()) ASSERT_TRUE(p.allFinite());

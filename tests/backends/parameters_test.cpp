@@ -54,7 +54,7 @@ TEST_P(ParametersRoundTrip, WrittenValuesReadBackBitForBit) {
   EXPECT_GT(tight, 2);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, ParametersRoundTrip, ::testing::Values("bullet", "simbody"));
+INSTANTIATE_TEST_SUITE_P(Backends, ParametersRoundTrip, ::testing::Values("xpbd", "simbody"));
 
 }  // namespace
 }  // namespace rb

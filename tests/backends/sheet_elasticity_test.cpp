@@ -149,7 +149,7 @@ TEST_F(SheetElasticityTest, XpbdSweepsLowerTheIncrementalPotentialAndKeepPinnedN
     return inertia + elastic(y);
   };
   std::vector<Eigen::Vector3d> n;
-  HingeNormals(hinges_, start, &n);  // held for the step, as the Bullet backend does
+  HingeNormals(hinges_, start, &n);  // held for the step, as the xpbd backend does
   std::vector<Eigen::Vector3d> x = start;
   std::vector<double> ls, lh;
   for (int it = 0; it < 30; ++it) {

@@ -1,4 +1,4 @@
-// The Bullet backend's fast XPBD solve (backends/bullet/xpbd_sheet.h) against the reference
+// The xpbd backend's fast XPBD solve (backends/xpbd/xpbd_sheet.h) against the reference
 // sweeps of sheet_elasticity.h: the constraints are the same, only their order (graph-coloured)
 // and layout differ, so both must converge to nearly the same implicit-Euler step (the minimiser
 // of sum_i m_i |x_i - x0_i|^2 / (2 dt^2) + E(x) with the hinge normals held fixed). Not exactly
@@ -8,7 +8,7 @@
 
 #include <cmath>
 
-#include "bullet/xpbd_sheet.h"
+#include "xpbd/xpbd_sheet.h"
 #include "retractbench/backends/sheet_elasticity.h"
 
 namespace rb {

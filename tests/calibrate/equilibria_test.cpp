@@ -21,8 +21,8 @@ TEST(CompareEquilibria, RestartFromTheBackendShapeReturnsToTheReferenceWhereItIs
   const Scene scene = LoadScene(DefaultScenePath());
   PhantomProtocol protocol = DefaultPhantomProtocol(scene);
   protocol.steps = 2;
-  std::unique_ptr<TissueBackend> bullet = MakeBackend("bullet", scene);
-  const std::vector<EquilibriumComparison> rows = CompareEquilibria(scene, protocol, *bullet, Coarse());
+  std::unique_ptr<TissueBackend> xpbd = MakeBackend("xpbd", scene);
+  const std::vector<EquilibriumComparison> rows = CompareEquilibria(scene, protocol, *xpbd, Coarse());
   ASSERT_EQ(rows.size(), 2u);
   for (const EquilibriumComparison& r : rows) {
     SCOPED_TRACE("step " + std::to_string(r.step + 1));
@@ -42,11 +42,11 @@ TEST(CompareEquilibria, RestartFromTheBackendShapeReturnsToTheReferenceWhereItIs
 
 TEST(CompareEquilibria, RefusesAGraspOutsideTheProtocol) {
   const Scene scene = LoadScene(DefaultScenePath());
-  std::unique_ptr<TissueBackend> bullet = MakeBackend("bullet", scene);
+  std::unique_ptr<TissueBackend> xpbd = MakeBackend("xpbd", scene);
   EquilibriumCheckOptions o = Coarse();
   o.grasps = {4};
   try {
-    CompareEquilibria(scene, DefaultPhantomProtocol(scene), *bullet, o);
+    CompareEquilibria(scene, DefaultPhantomProtocol(scene), *xpbd, o);
     FAIL() << "expected rb::Error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("grasp 4 out of range (the protocol has 4 grasp points)"), std::string::npos)

@@ -37,10 +37,10 @@ TEST_P(HeldOut, FitReplaysUnderTwoMillimetresAndAsReported) {
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    Bullet, HeldOut,
-    ::testing::Values(Fit{"bullet", "phantom/phantom-v1.csv", "calibration/bullet.yaml"},
-                      Fit{"bullet", "phantom/phantom-40kpa-seed2.csv", "calibration/heldout/bullet-40kpa.yaml"},
-                      Fit{"bullet", "phantom/phantom-120kpa-seed3.csv", "calibration/heldout/bullet-120kpa.yaml"}));
+    Xpbd, HeldOut,
+    ::testing::Values(Fit{"xpbd", "phantom/phantom-v1.csv", "calibration/xpbd.yaml"},
+                      Fit{"xpbd", "phantom/phantom-40kpa-seed2.csv", "calibration/heldout/xpbd-40kpa.yaml"},
+                      Fit{"xpbd", "phantom/phantom-120kpa-seed3.csv", "calibration/heldout/xpbd-120kpa.yaml"}));
 
 INSTANTIATE_TEST_SUITE_P(
     Simbody, HeldOut,

@@ -76,9 +76,9 @@ void FitsBackFromNoisyMarkers(const Case& c) {
 
 // Measured: 128 simulations, 44 s of CPU; RMSE 1.31 -> 0.86 mm; stretch, shear and D within 3%,
 // friction 0.20 for 0.25.
-TEST(Identifiability, BulletAllCalibratedParametersFromNoisyMarkers) {
+TEST(Identifiability, XpbdAllCalibratedParametersFromNoisyMarkers) {
   FitsBackFromNoisyMarkers(
-      {"bullet", 40,
+      {"xpbd", 40,
        {{"stretch_stiffness", 1.8}, {"shear_stiffness", 0.55}, {"plate_bending", 1.6}, {"friction", 0.5}},
        {{"stretch_stiffness", 0.10}, {"shear_stiffness", 0.10}, {"plate_bending", 0.10}, {"friction", 0.4}}});
 }
@@ -86,7 +86,7 @@ TEST(Identifiability, BulletAllCalibratedParametersFromNoisyMarkers) {
 // Simbody's flap is dynamic (mass damping 5/s): it holds each displacement for the 60 steps the
 // phantom calibration uses. The stiffer start would need more substeps, so the membrane starts
 // soft and the shear and bending stiff. Measured: 214 simulations, 36 s of CPU; RMSE 1.22 ->
-// 0.86 mm; stretch, shear and D within 4%, friction 0.90 for 1.39 (as on Bullet, the weakest).
+// 0.86 mm; stretch, shear and D within 4%, friction 0.90 for 1.39 (as on xpbd, the weakest).
 TEST(Identifiability, SimbodyAllCalibratedParametersFromNoisyMarkers) {
   FitsBackFromNoisyMarkers(
       {"simbody", 60,

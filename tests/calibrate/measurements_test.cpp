@@ -79,15 +79,15 @@ TEST(PhantomMeasurements, ReplayReplacesEveryMarkerInTheProtocolsOrder) {
   const PhantomMeasurements m = Small();
   MarkerPositions x;
   for (int i = 0; i < m.num_positions(); ++i) x.emplace_back(0.001 * i, 0, 0);
-  const PhantomMeasurements r = WithSimulatedMarkers(m, x, "bullet");
+  const PhantomMeasurements r = WithSimulatedMarkers(m, x, "xpbd");
   EXPECT_EQ(MeasuredPositions(r), x);
   EXPECT_EQ(r.layout, m.layout);
   EXPECT_EQ(r.grasps[1].displacement, m.grasps[1].displacement);
-  EXPECT_EQ(r.metadata.model, "bullet backend");
+  EXPECT_EQ(r.metadata.model, "xpbd backend");
   EXPECT_EQ(r.metadata.noise_sigma_mm, 0);
   EXPECT_TRUE(r.metadata.seed.empty());
   x.pop_back();
-  EXPECT_THROW(WithSimulatedMarkers(m, x, "bullet"), Error);
+  EXPECT_THROW(WithSimulatedMarkers(m, x, "xpbd"), Error);
 }
 
 TEST(CalibrationReport, JsonHoldsTheFitAndNullForAnUnknownDeviation) {

@@ -30,7 +30,7 @@ TEST(CalibrateOptions, DefaultsAreValid) {
 
 TEST(CalibrateOptions, CalibrateRefusesABadFieldNamingIt) {
   const Scene scene = LoadScene(DefaultScenePath());
-  const Parameters start = LoadBackendParameters("bullet", DefaultParametersPath("bullet"));
+  const Parameters start = LoadBackendParameters("xpbd", DefaultParametersPath("xpbd"));
   const std::vector<std::pair<std::string, std::function<void(CalibrationOptions&)>>> table = {
       {"relative_step", [](CalibrationOptions& o) { o.relative_step = 0; }},
       {"huber_mm", [](CalibrationOptions& o) { o.huber_mm = -1; }},
@@ -48,7 +48,7 @@ TEST(CalibrateOptions, CalibrateRefusesABadFieldNamingIt) {
     CalibrationOptions o;
     spoil(o);
     Parameters fitted = start;
-    ExpectError([&] { Calibrate("bullet", scene, start, PhantomMeasurements{}, o, &fitted); },
+    ExpectError([&] { Calibrate("xpbd", scene, start, PhantomMeasurements{}, o, &fitted); },
                 "calibrate: " + field + ": expected");
   }
 }
@@ -73,16 +73,16 @@ TEST(CalibrateOptions, PhantomShellFemReplayAndEquilibriaRefuseBadFields) {
   m.youngs_modulus = 0;
   ExpectError([&] { ShellFem(3, 3, {0.0, 0.0}, {1.0, 1.0}, grid, m); }, "shell FEM: material: youngs_modulus: expected");
 
-  std::unique_ptr<TissueBackend> bullet = MakeBackend("bullet", scene);
+  std::unique_ptr<TissueBackend> xpbd = MakeBackend("xpbd", scene);
   ReplayOptions r;
   r.hold_steps = 200000;
-  ExpectError([&] { ReplayProtocol(*bullet, scene, PhantomMeasurements{}, r); }, "calibrate: replay: hold_steps: expected");
+  ExpectError([&] { ReplayProtocol(*xpbd, scene, PhantomMeasurements{}, r); }, "calibrate: replay: hold_steps: expected");
   EquilibriumCheckOptions e;
   e.grasps = {-1};
-  ExpectError([&] { CompareEquilibria(scene, DefaultPhantomProtocol(scene), *bullet, e); }, "equilibria: grasps: expected");
+  ExpectError([&] { CompareEquilibria(scene, DefaultPhantomProtocol(scene), *xpbd, e); }, "equilibria: grasps: expected");
   e = EquilibriumCheckOptions();
   e.phantom.noise_sigma = -1;
-  ExpectError([&] { CompareEquilibria(scene, DefaultPhantomProtocol(scene), *bullet, e); },
+  ExpectError([&] { CompareEquilibria(scene, DefaultPhantomProtocol(scene), *xpbd, e); },
               "equilibria: phantom.noise_sigma: expected");
 }
 

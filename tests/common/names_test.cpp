@@ -10,7 +10,7 @@ namespace rb {
 namespace {
 
 TEST(Names, AcceptsTheRegisteredKinds) {
-  for (const char* n : {"bullet", "simbody", "ppo", "gail", "phantom-v1", "bullet-ppo-seed1", "a_b", "0"}) {
+  for (const char* n : {"xpbd", "simbody", "ppo", "gail", "phantom-v1", "xpbd-ppo-seed1", "a_b", "0"}) {
     EXPECT_TRUE(IsValidName(n)) << n;
     EXPECT_EQ(CheckName(n, "here"), n);
   }
@@ -38,7 +38,7 @@ TEST(StrictJson, RefusesDuplicateKeysAtAnyDepth) {
   EXPECT_THROW(ParseJsonStrict(R"({"b": {"x": 1, "x": 1}})", "s"), Error);
   EXPECT_THROW(ParseJsonStrict(R"([{"x": 1}, {"y": 1, "y": 2}])", "s"), Error);
   try {
-    ParseJsonStrict(R"({"backend": "bullet", "backend": "../x"})", "m.json");
+    ParseJsonStrict(R"({"backend": "xpbd", "backend": "../x"})", "m.json");
     FAIL();
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(), "m.json: key 'backend' appears twice in one object (expected each key once)");

@@ -12,5 +12,5 @@ target_include_directories(demos_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 
 # The shipped set is what the documented command makes, byte for byte.
 add_test(NAME demos_generate_reproduces_shipped_set
-         COMMAND sh -c "\"$<TARGET_FILE:retractbench>\" demos generate --count 35 --seed 1 --backend bullet --out \"${CMAKE_CURRENT_BINARY_DIR}/expert-35.csv\" && cmp \"${CMAKE_CURRENT_BINARY_DIR}/expert-35.csv\" data/demos/expert-35.csv"
+         COMMAND sh -c "\"$<TARGET_FILE:retractbench>\" demos generate --count 35 --seed 1 --backend xpbd --out \"${CMAKE_CURRENT_BINARY_DIR}/expert-35.csv\" && cmp \"${CMAKE_CURRENT_BINARY_DIR}/expert-35.csv\" data/demos/expert-35.csv"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

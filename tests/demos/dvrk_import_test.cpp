@@ -97,7 +97,7 @@ TEST(DvrkImportTest, TipRecordingImportsWithinTheBoundAndSucceeds) {
   EXPECT_LE(r.track.max_axis_deviation, 0.25e-3 + 1e-9);
   EXPECT_GT(r.jaw_close_s, 0);
   // The replayed episode is a valid demonstration of the scene.
-  const DemoSet demos{{TestScene().name, "dvrk", "test", "bullet", "", {}}, {r.episode}};
+  const DemoSet demos{{TestScene().name, "dvrk", "test", "xpbd", "", {}}, {r.episode}};
   EXPECT_NO_THROW(ParseDemoSet(FormatDemoSet(demos), "mem.csv", TestScene()));
 }
 

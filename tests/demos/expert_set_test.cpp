@@ -13,7 +13,7 @@ using testing_support::TestScene;
 using testing_support::TestTask;
 
 constexpr char kShipped[] = "data/demos/expert-35.csv";
-constexpr char kCommand[] = "retractbench demos generate --count 35 --seed 1 --backend bullet";
+constexpr char kCommand[] = "retractbench demos generate --count 35 --seed 1 --backend xpbd";
 
 TEST(ExpertSetTest, GeneratorReproducesTheShippedFileByteForByte) {
   GenerateOptions options;

@@ -1,5 +1,5 @@
 #pragma once
-// One settled Bullet task shared by a test binary (settling takes a fraction of a second, but
+// One settled xpbd task shared by a test binary (settling takes a fraction of a second, but
 // every test needing it would pay again).
 #include <memory>
 
@@ -15,7 +15,7 @@ inline const Scene& TestScene() {
 }
 
 inline RetractionTask& TestTask() {
-  static RetractionTask task(TestScene(), MakeBackend("bullet", TestScene()));
+  static RetractionTask task(TestScene(), MakeBackend("xpbd", TestScene()));
   return task;
 }
 

@@ -150,7 +150,7 @@ TEST(Mutation, SuiteFile) {
 }
 
 TEST(Mutation, BackendParameters) {
-  for (const char* backend : {"bullet", "simbody"}) {
+  for (const char* backend : {"xpbd", "simbody"}) {
     const fs::path dir = Scratch(std::string("params_") + backend);
     Fuzz(backend, ReadFile(DefaultParametersPath(backend)), 200, [&](const std::string& t) {
       WriteFileAtomic(dir / "p.yaml", t);
@@ -199,13 +199,13 @@ TEST(Mutation, RunFolder) {
   FakeRunsOptions o;
   o.seeds = 1;
   o.steps = 20000;
-  o.backends = {"bullet"};
+  o.backends = {"xpbd"};
   o.algos = {"gail"};
   WriteFakeRuns(runs, o);
-  const fs::path run = runs / "bullet-gail-seed1";
+  const fs::path run = runs / "xpbd-gail-seed1";
   const SceneOutline outline;
   for (const char* file : {"manifest.json", "episodes.csv", "updates.csv", "config.yaml", "timing.csv",
-                           "evaluation-bullet.json", "policy_field.csv"}) {
+                           "evaluation-xpbd.json", "policy_field.csv"}) {
     const std::string valid = ReadFile(run / file);
     Fuzz(file, valid, 120, [&](const std::string& t) {
       WriteFileAtomic(run / file, t);

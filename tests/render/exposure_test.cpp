@@ -19,7 +19,7 @@ class ExposureTest : public ::testing::Test {
   static void SetUpTestSuite() {
     unsetenv("DISPLAY");
     scene_ = std::make_unique<Scene>(LoadScene(DefaultScenePath()));
-    backend_ = MakeBackend("bullet", *scene_);
+    backend_ = MakeBackend("xpbd", *scene_);
     renderer_ = std::make_unique<Renderer>(*scene_);
   }
   static void TearDownTestSuite() {

@@ -12,7 +12,7 @@ namespace {
 
 EvaluationRecord Eval(double base) {
   EvaluationRecord e;
-  e.backend = "bullet";
+  e.backend = "xpbd";
   for (int i = 0; i < 49; ++i) {
     StartRecord s;
     s.success = i != 48;  // the last start fails: counts 0 whatever its exposure
@@ -77,8 +77,8 @@ TEST(Heatmaps, GraspDistanceIsTheMeanOverTheSeedsThatGrasped) {
   // The figure colours by that column, bright near the tumour. gnuplot skips a row with an empty
   // value, and `with image` then infers a wrong grid or fails ("Unexpected line of data in
   // matrix"), so a panel with an empty cell draws boxes, one per cell, and leaves it blank.
-  const Figure f = GraspHeatmapFigure("bullet", {{"ppo", cells}}, o);
-  EXPECT_EQ(f.name, "grasp_heatmap-bullet");
+  const Figure f = GraspHeatmapFigure("xpbd", {{"ppo", cells}}, o);
+  EXPECT_EQ(f.name, "grasp_heatmap-xpbd");
   EXPECT_EQ(f.body.find("with image"), std::string::npos) << f.body;
   EXPECT_NE(f.body.find("using 3:4:(5.83333):(5):9 with boxxyerror fc palette"), std::string::npos) << f.body;
   EXPECT_NE(f.body.find("set cbrange [0:40]"), std::string::npos) << f.body;
@@ -90,7 +90,7 @@ TEST(Heatmaps, GraspDistanceIsTheMeanOverTheSeedsThatGrasped) {
   for (HeatmapCell& c : full) {
     if (std::isnan(c.grasp_to_tumour_mm)) c.grasp_to_tumour_mm = 30;
   }
-  const Figure g = GraspHeatmapFigure("bullet", {{"ppo", full}}, o);
+  const Figure g = GraspHeatmapFigure("xpbd", {{"ppo", full}}, o);
   EXPECT_NE(g.body.find("using 3:4:9 with image"), std::string::npos) << g.body;
   EXPECT_EQ(g.body.find("boxxyerror"), std::string::npos) << g.body;
 }
@@ -112,7 +112,7 @@ TEST(Heatmaps, MoreThanFourPanelsWrapIntoRowsOfFourThatKeepThePanelSize) {
   for (const Expected& x : expected) {
     std::map<std::string, std::vector<HeatmapCell>, AlgoOrder> by_algo;
     for (int i = 0; i < x.panels; ++i) by_algo[std::string("v") + char('a' + i / 10) + char('0' + i % 10)] = cells;
-    for (const Figure& f : {HeatmapFigure("bullet", by_algo, o), GraspHeatmapFigure("bullet", by_algo, o)}) {
+    for (const Figure& f : {HeatmapFigure("xpbd", by_algo, o), GraspHeatmapFigure("xpbd", by_algo, o)}) {
       EXPECT_NE(f.body.find("set multiplot layout " + x.layout + " title"), std::string::npos) << x.panels;
       EXPECT_EQ(f.width_scale, x.width) << x.panels;  // exactly: the scripts of up to 4 are unchanged
       EXPECT_NEAR(f.height_scale, x.height, 1e-12) << x.panels;
@@ -125,7 +125,7 @@ TEST(Heatmaps, MoreThanFourPanelsWrapIntoRowsOfFourThatKeepThePanelSize) {
   // Panels are lettered a to z, then aa, ab...
   std::map<std::string, std::vector<HeatmapCell>, AlgoOrder> many;
   for (int i = 0; i < 28; ++i) many[std::string("v") + char('a' + i / 10) + char('0' + i % 10)] = cells;
-  const Figure f = HeatmapFigure("bullet", many, o);
+  const Figure f = HeatmapFigure("xpbd", many, o);
   EXPECT_NE(f.body.find("set title '(z) VC5'\n"), std::string::npos) << f.body;
   EXPECT_NE(f.body.find("set title '(aa) VC6'\n"), std::string::npos) << f.body;
   EXPECT_NE(f.body.find("set title '(ab) VC7'\n"), std::string::npos) << f.body;

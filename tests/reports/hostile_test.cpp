@@ -39,11 +39,11 @@ TEST_P(HostileReport, NameIsRefusedAndNothingIsWrittenOutsideOut) {
   FakeRunsOptions o;
   o.seeds = 1;
   o.steps = 20000;
-  o.backends = {"bullet"};
+  o.backends = {"xpbd"};
   o.algos = {"ppo"};
   WriteFakeRuns(base / "runs", o);
   const auto& [key, value] = GetParam();
-  SetManifestKey(base / "runs" / "bullet-ppo-seed1", key, value);
+  SetManifestKey(base / "runs" / "xpbd-ppo-seed1", key, value);
   ReportOptions r;
   r.gnuplot.render = HaveGnuplot();
   r.bootstrap.resamples = 100;
@@ -76,10 +76,10 @@ TEST(HostileReport, EvaluationBackendIsChecked) {
   FakeRunsOptions o;
   o.seeds = 1;
   o.steps = 20000;
-  o.backends = {"bullet"};
+  o.backends = {"xpbd"};
   o.algos = {"ppo"};
   WriteFakeRuns(d.path() / "runs", o);
-  const fs::path eval = d.path() / "runs" / "bullet-ppo-seed1" / "evaluation-bullet.json";
+  const fs::path eval = d.path() / "runs" / "xpbd-ppo-seed1" / "evaluation-xpbd.json";
   nlohmann::json e = nlohmann::json::parse(ReadFile(eval));
   e["backend"] = "b`touch PWNED`";
   WriteFileAtomic(eval, e.dump());
@@ -89,7 +89,7 @@ TEST(HostileReport, EvaluationBackendIsChecked) {
     WriteReport(d.path() / "runs", d.path() / "out", r);
     FAIL() << "accepted";
   } catch (const Error& err) {
-    EXPECT_NE(std::string(err.what()).find("evaluation-bullet.json: key 'backend': expected a name"),
+    EXPECT_NE(std::string(err.what()).find("evaluation-xpbd.json: key 'backend': expected a name"),
               std::string::npos) << err.what();
   }
 }
@@ -99,10 +99,10 @@ TEST(HostileReport, DuplicateManifestKeyIsRefused) {
   FakeRunsOptions o;
   o.seeds = 1;
   o.steps = 20000;
-  o.backends = {"bullet"};
+  o.backends = {"xpbd"};
   o.algos = {"ppo"};
   WriteFakeRuns(d.path() / "runs", o);
-  const fs::path m = d.path() / "runs" / "bullet-ppo-seed1" / "manifest.json";
+  const fs::path m = d.path() / "runs" / "xpbd-ppo-seed1" / "manifest.json";
   std::string text = ReadFile(m);
   text.insert(text.find('{') + 1, "\"backend\": \"simbody\",");
   WriteFileAtomic(m, text);

@@ -43,10 +43,10 @@ TEST(Report, WritesEveryFigureTableAndThePage) {
                         "suite_time", "runs", "policy_fields"}) {
     for (const char* ext : {".md", ".tex", ".csv"}) expected.push_back(std::string("tables/") + t + ext);
   }
-  std::vector<std::string> figures = {"learning_curves", "exposure_heatmap-bullet",
-                                      "exposure_heatmap-simbody", "grasp_heatmap-bullet",
+  std::vector<std::string> figures = {"learning_curves", "exposure_heatmap-xpbd",
+                                      "exposure_heatmap-simbody", "grasp_heatmap-xpbd",
                                       "grasp_heatmap-simbody"};
-  for (const char* b : {"bullet", "simbody"}) {
+  for (const char* b : {"xpbd", "simbody"}) {
     for (const char* a : {"ppo", "gail"}) {
       figures.push_back(std::string("policy_field-") + b + "-" + a);
       expected.push_back(std::string("figures/policy_field-") + b + "-" + a + ".csv");
@@ -58,7 +58,7 @@ TEST(Report, WritesEveryFigureTableAndThePage) {
       for (const char* ext : {".svg", ".png", ".pdf"}) expected.push_back("figures/" + f + ext);
     }
   }
-  for (const char* b : {"bullet", "simbody"}) {
+  for (const char* b : {"xpbd", "simbody"}) {
     for (const char* a : {"ppo", "gail"}) {
       expected.push_back(std::string("figures/learning_curves-") + b + "-" + a + ".csv");
       expected.push_back(std::string("figures/exposure_heatmap-") + b + "-" + a + ".csv");
@@ -66,8 +66,9 @@ TEST(Report, WritesEveryFigureTableAndThePage) {
     }
   }
   expected.push_back("figures/learning_curves.csv");
-  expected.push_back("figures/frames-bullet-gail-seed1.png");
-  expected.push_back("figures/frames-bullet-ppo-seed1.png");
+  // The first run by name of each algorithm: simbody-* sorts before xpbd-*.
+  expected.push_back("figures/frames-simbody-gail-seed1.png");
+  expected.push_back("figures/frames-simbody-ppo-seed1.png");
   for (const std::string& f : expected) {
     EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
     EXPECT_NE(std::find(s.files.begin(), s.files.end(), f), s.files.end()) << f;
@@ -77,7 +78,8 @@ TEST(Report, WritesEveryFigureTableAndThePage) {
   // The ATE table: one row per backend and algorithm, the paper's values beside ours.
   const Table ate = ParseCsv(ReadFile(out / "tables/ate.csv"), "ate.csv");
   ASSERT_EQ(ate.rows.size(), 4u);
-  EXPECT_EQ(ate.rows[0][0], "bullet");
+  EXPECT_EQ(ate.rows[0][0], "simbody");  // backends by name
+  EXPECT_EQ(ate.rows[2][0], "xpbd");
   EXPECT_EQ(ate.rows[0][1], "ppo");  // PPO first, as in the paper
   EXPECT_EQ(ate.rows[0][6], "0.33");
   EXPECT_EQ(ate.rows[0][7], "0.38");
@@ -130,7 +132,7 @@ TEST(Report, WritesEveryFigureTableAndThePage) {
   EXPECT_EQ(st[1], "8");
   EXPECT_EQ(st[2], "1600000");
   EXPECT_EQ(st[3], "Fake CPU, 2 cores");
-  EXPECT_EQ(st[4], "2026-01-02T00:00:00Z");  // seed 1 on bullet
+  EXPECT_EQ(st[4], "2026-01-02T00:00:00Z");  // seed 1 on xpbd
   EXPECT_EQ(st[5].substr(0, 14), "2026-01-06T01:");  // seed 2 on simbody, ~250 s + 1 h after its start
   const double span_h = std::stod(st[6]);
   EXPECT_NEAR(span_h, 96 + 1 + 250.0 / 3600, 0.02);
@@ -167,10 +169,10 @@ TEST(Report, CopiedRunsRegenerateTheSameReport) {
   o.gnuplot.render = false;
   o.copy_runs = true;
   const ReportSummary a = WriteReport(d.path() / "runs", d.path() / "a", o);
-  EXPECT_TRUE(fs::is_regular_file(d.path() / "a/runs/bullet-gail-seed1/episodes.csv"));
-  EXPECT_TRUE(fs::is_regular_file(d.path() / "a/runs/bullet-gail-seed1/frames/montage.png"));
-  EXPECT_FALSE(fs::exists(d.path() / "a/runs/bullet-gail-seed2/frames"));  // its frames are not shown
-  EXPECT_TRUE(fs::is_regular_file(d.path() / "a/runs/simbody-ppo-seed2/evaluation-bullet.json"));
+  EXPECT_TRUE(fs::is_regular_file(d.path() / "a/runs/xpbd-gail-seed1/episodes.csv"));
+  EXPECT_TRUE(fs::is_regular_file(d.path() / "a/runs/simbody-gail-seed1/frames/montage.png"));
+  EXPECT_FALSE(fs::exists(d.path() / "a/runs/simbody-gail-seed2/frames"));  // its frames are not shown
+  EXPECT_TRUE(fs::is_regular_file(d.path() / "a/runs/simbody-ppo-seed2/evaluation-xpbd.json"));
   for (const std::string& f : a.files) EXPECT_EQ(f.find("checkpoint"), std::string::npos) << f;
   // Reported again from the copies alone (and copied into itself, which is a no-op): every
   // table and every figure's data and script are byte-identical.
@@ -190,11 +192,11 @@ TEST(Report, CopiedRunsRegenerateTheSameReport) {
 TEST(Report, UnfinishedRunsAndMissingEvaluationsAreWarnings) {
   TestDir d;
   SmallRuns(d.path() / "runs");
-  const fs::path run = d.path() / "runs/bullet-ppo-seed2";
+  const fs::path run = d.path() / "runs/xpbd-ppo-seed2";
   std::string manifest = ReadFile(run / "manifest.json");
   manifest.replace(manifest.find("\"finished\": true"), 16, "\"finished\": false");
   WriteFileAtomic(run / "manifest.json", manifest);
-  fs::remove(run / "evaluation-bullet.json");
+  fs::remove(run / "evaluation-xpbd.json");
   // A job still running has no end_time: the suite's span is unknown, not its last end so far.
   const fs::path running = d.path() / "runs/simbody-gail-seed1/manifest.json";
   manifest = ReadFile(running);
@@ -205,11 +207,12 @@ TEST(Report, UnfinishedRunsAndMissingEvaluationsAreWarnings) {
   o.gnuplot.render = false;
   const ReportSummary s = WriteReport(d.path() / "runs", d.path() / "report", o);
   ASSERT_EQ(s.warnings.size(), 2u);
-  EXPECT_NE(s.warnings[0].find("bullet-ppo-seed2: not finished"), std::string::npos);
-  EXPECT_NE(s.warnings[1].find("no evaluation-bullet.json"), std::string::npos);
+  EXPECT_NE(s.warnings[0].find("xpbd-ppo-seed2: not finished"), std::string::npos);
+  EXPECT_NE(s.warnings[1].find("no evaluation-xpbd.json"), std::string::npos);
   const Table ate = ParseCsv(ReadFile(d.path() / "report/tables/ate.csv"), "ate.csv");
-  EXPECT_EQ(ate.rows[0][2], "1");  // bullet ppo: one seed left with an evaluation
-  EXPECT_NE(ReadFile(d.path() / "report/index.html").find("Warning: bullet-ppo-seed2"),
+  ASSERT_EQ(ate.rows[2][0] + "," + ate.rows[2][1], "xpbd,ppo");
+  EXPECT_EQ(ate.rows[2][2], "1");  // xpbd ppo: one seed left with an evaluation
+  EXPECT_NE(ReadFile(d.path() / "report/index.html").find("Warning: xpbd-ppo-seed2"),
             std::string::npos);
   const Table suite = ParseCsv(ReadFile(d.path() / "report/tables/suite_time.csv"), "suite_time.csv");
   EXPECT_EQ(suite.rows[0][1], "7");  // finished
@@ -217,10 +220,10 @@ TEST(Report, UnfinishedRunsAndMissingEvaluationsAreWarnings) {
   for (int col : {5, 6, 7, 8}) EXPECT_EQ(suite.rows[0][col], "") << suite.columns[col];
 }
 
-// One Bullet PPO run of a suite with 600-step episodes (its manifest does not say so).
+// One xpbd PPO run of a suite with 600-step episodes (its manifest does not say so).
 void ShortEpisodeRun(const fs::path& runs) {
   FakeRunsOptions f;
-  f.backends = {"bullet"};
+  f.backends = {"xpbd"};
   f.algos = {"ppo"};
   f.seeds = 1;
   f.steps = 60000;
@@ -262,7 +265,7 @@ TEST(Report, TheManifestsEpisodeCapWinsOverTheScenes) {
   WriteReport(d.path() / "runs", d.path() / "told", o);
   // The same runs with the cap in the manifest and no option: the same tables, not the scene's
   // 2500 (which would count every 600-step truncation a success).
-  const fs::path manifest = d.path() / "runs/bullet-ppo-seed1/manifest.json";
+  const fs::path manifest = d.path() / "runs/xpbd-ppo-seed1/manifest.json";
   std::string m = ReadFile(manifest);
   m.replace(m.find('{'), 1, "{\"max_episode_steps\": 600, ");
   WriteFileAtomic(manifest, m);
@@ -272,7 +275,7 @@ TEST(Report, TheManifestsEpisodeCapWinsOverTheScenes) {
     EXPECT_EQ(ReadFile(d.path() / "told" / t), ReadFile(d.path() / "manifest" / t)) << t;
   }
   // Successes are the episodes shorter than 600 steps, not every one (all are under 2500).
-  const Table episodes = ParseCsv(ReadFile(d.path() / "runs/bullet-ppo-seed1/episodes.csv"), "episodes.csv");
+  const Table episodes = ParseCsv(ReadFile(d.path() / "runs/xpbd-ppo-seed1/episodes.csv"), "episodes.csv");
   int shorter = 0;
   for (const auto& row : episodes.rows) shorter += std::stoi(row[3]) < 600;
   ASSERT_GT(shorter, 0);
@@ -284,7 +287,7 @@ TEST(Report, TheManifestsEpisodeCapWinsOverTheScenes) {
 TEST(Report, TrainingTableCountsSuccessesAndTheLateDiscriminator) {
   TestDir d;
   FakeRunsOptions f;
-  f.backends = {"bullet"};
+  f.backends = {"xpbd"};
   f.seeds = 1;
   f.steps = 10000;
   f.frames = false;
@@ -294,33 +297,33 @@ TEST(Report, TrainingTableCountsSuccessesAndTheLateDiscriminator) {
   const std::string episodes =
       "step,episode,return,length,reward_extrinsic,reward_gail\n2500,1,-200,2500,-200,0\n"
       "3000,2,-10,500,-10,0\n5500,3,-200,2500,-200,0\n8000,4,-200,2500,-200,0\n8400,5,-5,400,-5,0\n";
-  WriteFileAtomic(d.path() / "runs/bullet-gail-seed1/episodes.csv", episodes);
-  std::string updates = ReadFile(d.path() / "runs/bullet-gail-seed1/updates.csv");
+  WriteFileAtomic(d.path() / "runs/xpbd-gail-seed1/episodes.csv", episodes);
+  std::string updates = ReadFile(d.path() / "runs/xpbd-gail-seed1/updates.csv");
   updates = updates.substr(0, updates.find('\n') + 1);  // the header only
   for (const char* row : {"2000,1,2000,0,0,0,0,0,0,0,0,1,0,0.1,0.5,0,0,", "4000,2,2000,0,0,0,0,0,0,0,0,1,0,0.2,0.5,0,0,",
                           "8000,3,2000,0,0,0,0,0,0,0,0,1,0,0.9,0.8,0,0,", "9000,4,2000,0,0,0,0,0,0,0,0,1,0,0.7,0.6,0,0,"}) {
     updates += std::string(row) + "\n";
   }
-  WriteFileAtomic(d.path() / "runs/bullet-gail-seed1/updates.csv", updates);
+  WriteFileAtomic(d.path() / "runs/xpbd-gail-seed1/updates.csv", updates);
   ReportOptions o = Options();
   o.gnuplot.render = false;
   WriteReport(d.path() / "runs", d.path() / "report", o);
   const Table t = ParseCsv(ReadFile(d.path() / "report/tables/training.csv"), "training.csv");
   ASSERT_EQ(t.rows.size(), 2u);
-  EXPECT_EQ(t.rows[0], (std::vector<std::string>{"bullet-gail-seed1", "2", "3.0k", "0.500", "0.80 / 0.70"}));
-  EXPECT_EQ(t.rows[1][0], "bullet-ppo-seed1");
+  EXPECT_EQ(t.rows[0], (std::vector<std::string>{"xpbd-gail-seed1", "2", "3.0k", "0.500", "0.80 / 0.70"}));
+  EXPECT_EQ(t.rows[1][0], "xpbd-ppo-seed1");
   EXPECT_EQ(t.rows[1][4], "");  // PPO has no discriminator
 }
 
 TEST(Report, BadInputIsRefused) {
   TestDir d;
   SmallRuns(d.path() / "runs");
-  WriteFileAtomic(d.path() / "runs/simbody-ppo-seed2/evaluation-bullet.json", "{\"backend\": 3}");
+  WriteFileAtomic(d.path() / "runs/simbody-ppo-seed2/evaluation-xpbd.json", "{\"backend\": 3}");
   try {
     WriteReport(d.path() / "runs", d.path() / "report", Options());
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("simbody-ppo-seed2/evaluation-bullet.json: key 'backend'"),
+    EXPECT_NE(std::string(e.what()).find("simbody-ppo-seed2/evaluation-xpbd.json: key 'backend'"),
               std::string::npos)
         << e.what();
   }

@@ -17,13 +17,13 @@ namespace fs = std::filesystem;
 // One small GAIL run on one backend.
 fs::path OneRun(const fs::path& root) {
   FakeRunsOptions o;
-  o.backends = {"bullet"};
+  o.backends = {"xpbd"};
   o.algos = {"gail"};
   o.seeds = 1;
   o.steps = 50000;
   o.frames = false;
   WriteFakeRuns(root, o);
-  return root / "bullet-gail-seed1";
+  return root / "xpbd-gail-seed1";
 }
 
 std::string ErrorOf(const fs::path& root) {
@@ -50,12 +50,12 @@ TEST(Runs, ReadsAFakeRun) {
   ASSERT_EQ(runs.size(), 1u);
   const RunRecord& r = runs[0];
   EXPECT_EQ(r.algo, "gail");
-  EXPECT_EQ(r.backend, "bullet");
+  EXPECT_EQ(r.backend, "xpbd");
   EXPECT_EQ(r.seed, 1);
   EXPECT_DOUBLE_EQ(r.extrinsic_strength, 0.2);
   EXPECT_GE(r.episodes.size(), 20u);  // 50k steps of episodes of at most 2500
-  EXPECT_EQ(r.evaluations.count("bullet"), 1u);
-  EXPECT_EQ(r.evaluations.at("bullet").per_start.size(), 49u);
+  EXPECT_EQ(r.evaluations.count("xpbd"), 1u);
+  EXPECT_EQ(r.evaluations.at("xpbd").per_start.size(), 49u);
   for (const EpisodeRecord& e : r.episodes) {
     EXPECT_GT(r.NormalisedReward(e), -1);
     EXPECT_LE(r.NormalisedReward(e), 0);
@@ -148,7 +148,7 @@ TEST(Runs, MissingFilesAreNamed) {
 TEST(Runs, UpdatesCarryTheDiscriminatorOnlyForGail) {
   TestDir d;
   FakeRunsOptions o;
-  o.backends = {"bullet"};
+  o.backends = {"xpbd"};
   o.seeds = 1;
   o.steps = 50000;
   o.frames = false;
@@ -220,7 +220,7 @@ TEST(Runs, ConfigStrengthIsRequired) {
 TEST(Runs, GraspDistanceMustBeANumberOrNull) {
   TestDir d;
   const fs::path run = OneRun(d.path());
-  Replace(run / "evaluation-bullet.json", "\"grasp_to_tumour_mm\": 4.0", "\"grasp_to_tumour_mm\": \"near\"");
+  Replace(run / "evaluation-xpbd.json", "\"grasp_to_tumour_mm\": 4.0", "\"grasp_to_tumour_mm\": \"near\"");
   const std::string e = ErrorOf(d.path());
   EXPECT_NE(e.find(".grasp_to_tumour_mm: expected a number >= 0 or null"), std::string::npos) << e;
 }
@@ -229,19 +229,19 @@ TEST(Runs, EvaluationInAnotherOrderIsRefused) {
   TestDir d;
   const fs::path run = OneRun(d.path());
   // Swap x and y of the first start: no longer the grid's x-fastest order.
-  nlohmann::json j = nlohmann::json::parse(ReadFile(run / "evaluation-bullet.json"));
+  nlohmann::json j = nlohmann::json::parse(ReadFile(run / "evaluation-xpbd.json"));
   std::swap(j["per_start"][1], j["per_start"][7]);
-  WriteFileAtomic(run / "evaluation-bullet.json", j.dump());
+  WriteFileAtomic(run / "evaluation-xpbd.json", j.dump());
   const std::string e = ErrorOf(d.path());
-  EXPECT_NE(e.find("evaluation-bullet.json: per_start[1].start_mm"), std::string::npos) << e;
+  EXPECT_NE(e.find("evaluation-xpbd.json: per_start[1].start_mm"), std::string::npos) << e;
 }
 
 TEST(Runs, EmptyOrIncompleteRunsDirIsRefused) {
   TestDir d;
   EXPECT_NE(ErrorOf(d.path()).find("no run folders"), std::string::npos);
-  fs::create_directories(d.path() / "bullet-ppo-seed4");
+  fs::create_directories(d.path() / "xpbd-ppo-seed4");
   OneRun(d.path());
-  EXPECT_NE(ErrorOf(d.path()).find("bullet-ppo-seed4/manifest.json: missing"), std::string::npos);
+  EXPECT_NE(ErrorOf(d.path()).find("xpbd-ppo-seed4/manifest.json: missing"), std::string::npos);
   EXPECT_NE(ErrorOf(d.path() / "nope").find("not a directory"), std::string::npos);
 }
 

@@ -13,7 +13,7 @@ Table Sample() {
   t.caption = "A table";
   t.notes = "Notes with 95% & an_underscore.";
   t.columns = {"Backend", "ATE", "Cell, with comma"};
-  t.rows = {{"bullet", "0.330", "0.33 [0.30, 0.36]"}, {"sim \"body\"", "", "x|y"}};
+  t.rows = {{"xpbd", "0.330", "0.33 [0.30, 0.36]"}, {"sim \"body\"", "", "x|y"}};
   return t;
 }
 

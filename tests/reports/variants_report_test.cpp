@@ -65,7 +65,7 @@ void SetEpisodeLengths(const fs::path& run, int length) {
 struct Fixture {
   TestDir dir;
   fs::path runs;
-  explicit Fixture(std::vector<std::string> backends = {"bullet"}) : runs(dir.path() / "runs") {
+  explicit Fixture(std::vector<std::string> backends = {"xpbd"}) : runs(dir.path() / "runs") {
     FakeRunsOptions f;
     f.backends = std::move(backends);
     f.seeds = 2;
@@ -85,13 +85,13 @@ struct Fixture {
 
 TEST(VariantsReport, VariantsSitBesideTheirBaselineAndTheRuleChoosesOnValidation) {
   Fixture f;
-  AddVariant(f.runs, "bullet", "gail", "gail-better", 2);
-  AddVariant(f.runs, "bullet", "gail", "gail-same", 2);
+  AddVariant(f.runs, "xpbd", "gail", "gail-better", 2);
+  AddVariant(f.runs, "xpbd", "gail", "gail-same", 2);
   for (int seed = 1; seed <= 2; ++seed) {
     const std::string s = "-seed" + std::to_string(seed);
-    WriteFileAtomic(f.runs / ("bullet-gail" + s) / "validation-bullet.json", ValidationJson("bullet", 0.2));
-    WriteFileAtomic(f.runs / ("bullet-gail-same" + s) / "validation-bullet.json", ValidationJson("bullet", 0.2));
-    WriteFileAtomic(f.runs / ("bullet-gail-better" + s) / "validation-bullet.json", ValidationJson("bullet", 0.8));
+    WriteFileAtomic(f.runs / ("xpbd-gail" + s) / "validation-xpbd.json", ValidationJson("xpbd", 0.2));
+    WriteFileAtomic(f.runs / ("xpbd-gail-same" + s) / "validation-xpbd.json", ValidationJson("xpbd", 0.2));
+    WriteFileAtomic(f.runs / ("xpbd-gail-better" + s) / "validation-xpbd.json", ValidationJson("xpbd", 0.8));
   }
   const Table t = f.Report();
   ASSERT_EQ(t.columns.size(), 13u);
@@ -119,8 +119,8 @@ TEST(VariantsReport, VariantsSitBesideTheirBaselineAndTheRuleChoosesOnValidation
 
   // The other tables carry the variants as algorithms of their own; the curves are in their figure.
   const fs::path out = f.dir.path() / "report";
-  EXPECT_FALSE(fs::exists(out / "figures/learning_curves-bullet-gail-better.csv"));
-  EXPECT_TRUE(fs::is_regular_file(out / "figures/variant_curves-bullet-gail-better.csv"));
+  EXPECT_FALSE(fs::exists(out / "figures/learning_curves-xpbd-gail-better.csv"));
+  EXPECT_TRUE(fs::is_regular_file(out / "figures/variant_curves-xpbd-gail-better.csv"));
   const Table runs = ParseCsv(ReadFile(out / "tables/runs.csv"), "runs.csv");
   EXPECT_EQ(runs.rows.size(), 8u);
   const Table ate = ParseCsv(ReadFile(out / "tables/ate.csv"), "ate.csv");
@@ -130,7 +130,7 @@ TEST(VariantsReport, VariantsSitBesideTheirBaselineAndTheRuleChoosesOnValidation
   EXPECT_EQ(ate.rows[3][6], "");  // no paper value for a variant
   EXPECT_NE(ReadFile(out / "index.html").find("id=\"variants\""), std::string::npos);
   // --copy-runs copies the validation files, and the copy rebuilds the same table.
-  EXPECT_TRUE(fs::is_regular_file(out / "runs/bullet-gail-better-seed1/validation-bullet.json"));
+  EXPECT_TRUE(fs::is_regular_file(out / "runs/xpbd-gail-better-seed1/validation-xpbd.json"));
   ReportOptions o;
   o.gnuplot.render = false;
   o.bootstrap.resamples = 2000;
@@ -140,13 +140,13 @@ TEST(VariantsReport, VariantsSitBesideTheirBaselineAndTheRuleChoosesOnValidation
 
 TEST(VariantsReport, WithoutAValidationWinnerTrainingDecidesOrTheBaselineIsKept) {
   Fixture f;
-  AddVariant(f.runs, "bullet", "ppo", "ppo-succeeds", 2);
-  AddVariant(f.runs, "bullet", "ppo", "ppo-same", 2);
+  AddVariant(f.runs, "xpbd", "ppo", "ppo-succeeds", 2);
+  AddVariant(f.runs, "xpbd", "ppo", "ppo-same", 2);
   for (int seed = 1; seed <= 2; ++seed) {
     const std::string s = "-seed" + std::to_string(seed);
-    for (const char* run : {"bullet-ppo", "bullet-ppo-succeeds", "bullet-ppo-same"}) {
-      WriteFileAtomic(f.runs / (run + s) / "validation-bullet.json", ValidationJson("bullet", 0));
-      SetEpisodeLengths(f.runs / (run + s), std::string(run) == "bullet-ppo-succeeds" ? 300 : 2500);
+    for (const char* run : {"xpbd-ppo", "xpbd-ppo-succeeds", "xpbd-ppo-same"}) {
+      WriteFileAtomic(f.runs / (run + s) / "validation-xpbd.json", ValidationJson("xpbd", 0));
+      SetEpisodeLengths(f.runs / (run + s), std::string(run) == "xpbd-ppo-succeeds" ? 300 : 2500);
     }
   }
   Table t = f.Report();
@@ -161,8 +161,8 @@ TEST(VariantsReport, WithoutAValidationWinnerTrainingDecidesOrTheBaselineIsKept)
   EXPECT_EQ(t.rows[2][12], "chosen (training)");
 
   // Without the succeeding variant nothing beats the baseline: it is kept.
-  fs::remove_all(f.runs / "bullet-ppo-succeeds-seed1");
-  fs::remove_all(f.runs / "bullet-ppo-succeeds-seed2");
+  fs::remove_all(f.runs / "xpbd-ppo-succeeds-seed1");
+  fs::remove_all(f.runs / "xpbd-ppo-succeeds-seed2");
   fs::remove_all(f.dir.path() / "report");
   t = f.Report();
   ASSERT_EQ(t.rows.size(), 2u);
@@ -185,23 +185,23 @@ TEST(VariantsReport, NoVariantsNoTableAndBadValidationFilesAreRefused) {
   EXPECT_EQ(ReadFile(f.dir.path() / "plain/index.html").find("variant_curves"), std::string::npos);
 
   // A run folder named like a variant's run but without a manifest is an error, as for any run.
-  fs::create_directories(f.runs / "bullet-gail-x-seed1");
+  fs::create_directories(f.runs / "xpbd-gail-x-seed1");
   EXPECT_THROW(WriteReport(f.runs, f.dir.path() / "r", o), Error);
-  fs::remove_all(f.runs / "bullet-gail-x-seed1");
+  fs::remove_all(f.runs / "xpbd-gail-x-seed1");
 
   // A validation file with the evaluation grid's starts, not the validation grid's.
-  const fs::path run = f.runs / "bullet-gail-seed1";
-  WriteFileAtomic(run / "validation-bullet.json", ReadFile(run / "evaluation-bullet.json"));
+  const fs::path run = f.runs / "xpbd-gail-seed1";
+  WriteFileAtomic(run / "validation-xpbd.json", ReadFile(run / "evaluation-xpbd.json"));
   try {
     WriteReport(f.runs, f.dir.path() / "r", o);
     ADD_FAILURE() << "expected an error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("validation-bullet.json: key 'per_start': expected an array of 36"),
+    EXPECT_NE(std::string(e.what()).find("validation-xpbd.json: key 'per_start': expected an array of 36"),
               std::string::npos)
         << e.what();
   }
   // ... and one against a scene without a validation grid.
-  WriteFileAtomic(run / "validation-bullet.json", ValidationJson("bullet", 0.5));
+  WriteFileAtomic(run / "validation-xpbd.json", ValidationJson("xpbd", 0.5));
   std::string scene = ReadFile("data/scenes/phantom-v1.yaml");
   scene = scene.substr(0, scene.find("validation_grid:")) + scene.substr(scene.find("workspace:"));
   WriteFileAtomic(f.dir.path() / "scene.yaml", scene);
@@ -228,20 +228,20 @@ std::vector<std::string> Panels(const std::string& script) {
 bool Has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 TEST(VariantCurves, OnePanelPerVariantAgainstItsBaselineFromTheLearningCurves) {
-  Fixture f({"bullet", "simbody"});
-  AddVariant(f.runs, "bullet", "gail", "gail-same", 2);
-  AddVariant(f.runs, "bullet", "gail", "gail-d-lr", 2,
+  Fixture f({"xpbd", "simbody"});
+  AddVariant(f.runs, "xpbd", "gail", "gail-same", 2);
+  AddVariant(f.runs, "xpbd", "gail", "gail-d-lr", 2,
              "overrides {reward_signals: {gail: {learning_rate_schedule: linear}}}");
-  AddVariant(f.runs, "bullet", "ppo", "ppo-flat", 2, "overrides {beta: 0.01}");
+  AddVariant(f.runs, "xpbd", "ppo", "ppo-flat", 2, "overrides {beta: 0.01}");
   // Every episode of ppo-flat returns -100: -100 / 2500 = -0.04 from its first episode (5000 steps) on.
-  for (int seed = 1; seed <= 2; ++seed) SetEpisodeLengths(f.runs / ("bullet-ppo-flat-seed" + std::to_string(seed)), 2500);
+  for (int seed = 1; seed <= 2; ++seed) SetEpisodeLengths(f.runs / ("xpbd-ppo-flat-seed" + std::to_string(seed)), 2500);
   const Table variants = f.Report();
   const fs::path figures = f.dir.path() / "report/figures";
 
   // One figure, for the backend with variants; one panel per variant, grouped by baseline in
   // display order (PPO first), in a grid of up to 4 columns.
   EXPECT_FALSE(fs::exists(figures / "variant_curves-simbody.gp"));
-  const std::string script = ReadFile(figures / "variant_curves-bullet.gp");
+  const std::string script = ReadFile(figures / "variant_curves-xpbd.gp");
   EXPECT_TRUE(Has(script, "set multiplot layout 1,3 ")) << script;
   EXPECT_TRUE(Has(script, "set termoption noenhanced\n")) << script;  // '_' and '}' drawn as they are
   const std::vector<std::string> panels = Panels(script);
@@ -258,20 +258,20 @@ TEST(VariantCurves, OnePanelPerVariantAgainstItsBaselineFromTheLearningCurves) {
     const Expected& e = expected[i];
     const std::string& p = panels[i];
     EXPECT_TRUE(Has(p, "set title '" + e.variant + "'.\"\\n\".'" + e.changes + "'\n")) << p;
-    EXPECT_TRUE(Has(p, "'variant_curves-bullet-" + e.baseline + ".csv' skip 1 using ($1/1e3):2 with lines lc rgb '" +
+    EXPECT_TRUE(Has(p, "'variant_curves-xpbd-" + e.baseline + ".csv' skip 1 using ($1/1e3):2 with lines lc rgb '" +
                            e.colour + "'")) << p;
-    EXPECT_TRUE(Has(p, "'variant_curves-bullet-" + e.variant + ".csv' skip 1 using ($1/1e3):2 with lines lc rgb "
+    EXPECT_TRUE(Has(p, "'variant_curves-xpbd-" + e.variant + ".csv' skip 1 using ($1/1e3):2 with lines lc rgb "
                        "'#7b3294'")) << p;
     EXPECT_TRUE(Has(p, "-0.05 with lines dt 3")) << p;  // the sample-efficiency levels
   }
 
   // The baselines' data are the learning curves' own files; a variant's are its curve: gail-same
   // copies gail's runs, and ppo-flat is -0.04 in every bin but the first (no episode yet).
-  EXPECT_EQ(ReadFile(figures / "variant_curves-bullet-ppo.csv"), ReadFile(figures / "learning_curves-bullet-ppo.csv"));
-  EXPECT_EQ(ReadFile(figures / "variant_curves-bullet-gail.csv"), ReadFile(figures / "learning_curves-bullet-gail.csv"));
-  EXPECT_EQ(ReadFile(figures / "variant_curves-bullet-gail-same.csv"),
-            ReadFile(figures / "learning_curves-bullet-gail.csv"));
-  const Table flat = ParseCsv(ReadFile(figures / "variant_curves-bullet-ppo-flat.csv"), "ppo-flat");
+  EXPECT_EQ(ReadFile(figures / "variant_curves-xpbd-ppo.csv"), ReadFile(figures / "learning_curves-xpbd-ppo.csv"));
+  EXPECT_EQ(ReadFile(figures / "variant_curves-xpbd-gail.csv"), ReadFile(figures / "learning_curves-xpbd-gail.csv"));
+  EXPECT_EQ(ReadFile(figures / "variant_curves-xpbd-gail-same.csv"),
+            ReadFile(figures / "learning_curves-xpbd-gail.csv"));
+  const Table flat = ParseCsv(ReadFile(figures / "variant_curves-xpbd-ppo-flat.csv"), "ppo-flat");
   ASSERT_EQ(flat.rows.size(), 50u);
   EXPECT_EQ(flat.rows[0], (std::vector<std::string>{"2000", "", "", ""}));
   for (size_t b = 1; b < 50; ++b) {
@@ -287,13 +287,13 @@ TEST(VariantCurves, OnePanelPerVariantAgainstItsBaselineFromTheLearningCurves) {
   for (const auto& row : tidy.rows) algos.insert(row[1]);
   EXPECT_EQ(algos, (std::set<std::string>{"gail", "ppo"}));
   for (const char* v : {"ppo-flat", "gail-same", "gail-d-lr"}) {
-    EXPECT_FALSE(fs::exists(figures / ("learning_curves-bullet-" + std::string(v) + ".csv"))) << v;
+    EXPECT_FALSE(fs::exists(figures / ("learning_curves-xpbd-" + std::string(v) + ".csv"))) << v;
     EXPECT_FALSE(Has(ReadFile(figures / "learning_curves.gp"), v)) << v;
   }
   const std::string index = ReadFile(f.dir.path() / "report/index.html");
-  EXPECT_TRUE(Has(index, "each is drawn against its baseline in variant_curves-bullet.")) << index;
+  EXPECT_TRUE(Has(index, "each is drawn against its baseline in variant_curves-xpbd.")) << index;
   // The figure sits in the Variants section, before its table.
-  const size_t figure = index.find("<figure id=\"variant_curves-bullet\">");
+  const size_t figure = index.find("<figure id=\"variant_curves-xpbd\">");
   ASSERT_NE(figure, std::string::npos);
   EXPECT_LT(index.find("<h2>Variants</h2>"), figure);
   EXPECT_LT(figure, index.find("id=\"variants\""));
@@ -305,7 +305,7 @@ TEST(VariantCurves, OnePanelPerVariantAgainstItsBaselineFromTheLearningCurves) {
   const ReportSummary rendered = WriteReport(f.runs, f.dir.path() / "rendered", o);
   for (const std::string& w : rendered.warnings) EXPECT_EQ(w.find("variant_curves"), std::string::npos) << w;
   for (const char* format : {".svg", ".png", ".pdf"}) {
-    EXPECT_GT(fs::file_size(f.dir.path() / "rendered/figures" / ("variant_curves-bullet" + std::string(format))), 0u);
+    EXPECT_GT(fs::file_size(f.dir.path() / "rendered/figures" / ("variant_curves-xpbd" + std::string(format))), 0u);
   }
 }
 
@@ -346,9 +346,9 @@ TEST(VariantsReport, HeatmapsOfManyVariantsWrapIntoRowsOfFourPanelsOfTheSameSize
   Fixture f;
   const fs::path figures = f.dir.path() / "report/figures";
   // Four algorithms: one row, the figure as it has always been (3 x 0.75 wide, 1.1 high).
-  for (size_t i = 0; i < 2; ++i) AddVariant(f.runs, "bullet", variants[i].first, variants[i].second, 2);
+  for (size_t i = 0; i < 2; ++i) AddVariant(f.runs, "xpbd", variants[i].first, variants[i].second, 2);
   f.Report();
-  for (const char* figure : {"exposure_heatmap-bullet.gp", "grasp_heatmap-bullet.gp"}) {
+  for (const char* figure : {"exposure_heatmap-xpbd.gp", "grasp_heatmap-xpbd.gp"}) {
     const std::string script = ReadFile(figures / figure);
     EXPECT_TRUE(Has(script, "  set multiplot layout 1,4 title ")) << script;
     EXPECT_TRUE(Has(script, "set terminal svg size 2700,572 ")) << script;
@@ -359,14 +359,14 @@ TEST(VariantsReport, HeatmapsOfManyVariantsWrapIntoRowsOfFourPanelsOfTheSameSize
   }
   std::pair<std::vector<PanelBox>, size_t> row;  // one row of four as drawn
   if (HaveGnuplot()) {
-    row = RenderedPanels(figures, "exposure_heatmap-bullet", "TE");
+    row = RenderedPanels(figures, "exposure_heatmap-xpbd", "TE");
     ASSERT_EQ(row.first.size(), 4u);
   }
 
   // Fourteen: rows of 4, in display order; the figure grows by a panel's height per row
   // (1.06 of the default 520 px; 0.04 for the title once) and stays 4 panels wide.
   for (size_t i = 2; i < std::size(variants); ++i) {
-    AddVariant(f.runs, "bullet", variants[i].first, variants[i].second, 2);
+    AddVariant(f.runs, "xpbd", variants[i].first, variants[i].second, 2);
   }
   fs::remove_all(f.dir.path() / "report");
   f.Report();
@@ -374,7 +374,7 @@ TEST(VariantsReport, HeatmapsOfManyVariantsWrapIntoRowsOfFourPanelsOfTheSameSize
       "PPO", "PPO-BETA-0_01", "PPO-GAMMA-0_995", "PPO-LR-CONSTANT", "PPO-NORMALIZE", "PPO-STEP-1MM",
       "GAIL", "GAIL-D-LR-LINEAR", "GAIL-DEMOS-10", "GAIL-DEMOS-NEAR", "GAIL-GP-100", "GAIL-NORMALIZE",
       "GAIL-UNITS-M", "GAIL-UNITS-MM"};
-  for (const char* name : {"exposure_heatmap-bullet", "grasp_heatmap-bullet"}) {
+  for (const char* name : {"exposure_heatmap-xpbd", "grasp_heatmap-xpbd"}) {
     const std::string script = ReadFile(figures / (std::string(name) + ".gp"));
     EXPECT_TRUE(Has(script, "  set multiplot layout 4,4 title ")) << script;
     EXPECT_TRUE(Has(script, "set terminal svg size 2700,2226 ")) << script;
@@ -393,7 +393,7 @@ TEST(VariantsReport, HeatmapsOfManyVariantsWrapIntoRowsOfFourPanelsOfTheSameSize
   // Drawn, each row is the row of four again: every panel the same size at the same place
   // across, and with it its colour box and the box's label where the row of four has one.
   if (!HaveGnuplot()) return;
-  const auto [panels, labels] = RenderedPanels(figures, "exposure_heatmap-bullet", "TE");
+  const auto [panels, labels] = RenderedPanels(figures, "exposure_heatmap-xpbd", "TE");
   ASSERT_EQ(panels.size(), order.size());
   for (size_t i = 0; i < panels.size(); ++i) {
     const PanelBox& one_row = row.first[i % 4];

@@ -54,20 +54,20 @@ fs::path Folder(const std::string& name, const std::string& command) {
 
 TEST(WrittenBySuite, TheKeyDecidesAndFilesWithoutItGoByTheManifest) {
   const fs::path suite = Folder("suite", "suite");
-  EXPECT_FALSE(WrittenBySuite(suite / "evaluation-bullet.json"));  // none yet
+  EXPECT_FALSE(WrittenBySuite(suite / "evaluation-xpbd.json"));  // none yet
   // A committed file of a suite run (no written_by key): the suite's.
-  WriteFileAtomic(suite / "evaluation-bullet.json", "{\"backend\": \"bullet\"}\n");
-  EXPECT_TRUE(WrittenBySuite(suite / "evaluation-bullet.json"));
-  WriteFileAtomic(suite / "evaluation-bullet.json", "{\"backend\": \"bullet\", \"written_by\": \"eval\"}\n");
-  EXPECT_FALSE(WrittenBySuite(suite / "evaluation-bullet.json"));
+  WriteFileAtomic(suite / "evaluation-xpbd.json", "{\"backend\": \"xpbd\"}\n");
+  EXPECT_TRUE(WrittenBySuite(suite / "evaluation-xpbd.json"));
+  WriteFileAtomic(suite / "evaluation-xpbd.json", "{\"backend\": \"xpbd\", \"written_by\": \"eval\"}\n");
+  EXPECT_FALSE(WrittenBySuite(suite / "evaluation-xpbd.json"));
   const fs::path train = Folder("train", "train");
-  WriteFileAtomic(train / "evaluation-bullet.json", "{\"backend\": \"bullet\"}\n");
-  EXPECT_FALSE(WrittenBySuite(train / "evaluation-bullet.json"));
-  WriteFileAtomic(train / "evaluation-bullet.json", "{\"written_by\": \"suite\"}\n");
-  EXPECT_TRUE(WrittenBySuite(train / "evaluation-bullet.json"));
+  WriteFileAtomic(train / "evaluation-xpbd.json", "{\"backend\": \"xpbd\"}\n");
+  EXPECT_FALSE(WrittenBySuite(train / "evaluation-xpbd.json"));
+  WriteFileAtomic(train / "evaluation-xpbd.json", "{\"written_by\": \"suite\"}\n");
+  EXPECT_TRUE(WrittenBySuite(train / "evaluation-xpbd.json"));
   const fs::path bare = Folder("bare", "");
-  WriteFileAtomic(bare / "evaluation-bullet.json", "{}\n");
-  EXPECT_FALSE(WrittenBySuite(bare / "evaluation-bullet.json"));
+  WriteFileAtomic(bare / "evaluation-xpbd.json", "{}\n");
+  EXPECT_FALSE(WrittenBySuite(bare / "evaluation-xpbd.json"));
 }
 
 SuiteConfig TinySuite() {
@@ -77,11 +77,11 @@ SuiteConfig TinySuite() {
 
 TEST(ProgressLine, NoNegativeRateWhileAResumedJobCutsBackToItsCheckpoint) {
   const SuiteConfig suite = TinySuite();
-  const SuiteJob job{"bullet", "ppo", 0};
+  const SuiteJob job{"xpbd", "ppo", 0};
   JobProgress p;
   p.step = 1200;  // cut back from the 1500 read at launch
   const std::string line = ProgressLine(suite, job, p, 1500, 10.0);
-  EXPECT_EQ(line.find("-"), line.find("bullet-ppo-seed0") + 6) << line;  // only the name's dashes
+  EXPECT_EQ(line.find("-"), line.find("xpbd-ppo-seed0") + std::string("xpbd").size()) << line;  // only the name's dashes
   EXPECT_EQ(line.find(" -"), std::string::npos) << line;
   EXPECT_NE(line.find(" 0 steps/s"), std::string::npos) << line;
   EXPECT_NE(line.find("ETA      ? s"), std::string::npos) << line;  // not "nan"
@@ -101,7 +101,7 @@ TEST(SuiteIsValid, ABadSuiteBuiltInCodeIsRefusedByTheJobNamingTheField) {
       {"steps", [](SuiteConfig& s) { s.steps = 10; }},
       {"episode_steps", [](SuiteConfig& s) { s.episode_steps = -1; }},
       {"backends", [](SuiteConfig& s) { s.backends = {"ode"}; }},
-      {"backends", [](SuiteConfig& s) { s.backends = {"bullet", "bullet"}; }},
+      {"backends", [](SuiteConfig& s) { s.backends = {"xpbd", "xpbd"}; }},
       {"seeds", [](SuiteConfig& s) { s.seeds.clear(); }},
       {"seeds", [](SuiteConfig& s) { s.seeds = {1, 1}; }},
       {"evaluation.repetitions", [](SuiteConfig& s) { s.evaluation.repetitions = 0; }},
@@ -118,7 +118,7 @@ TEST(SuiteIsValid, ABadSuiteBuiltInCodeIsRefusedByTheJobNamingTheField) {
     SuiteConfig s = TinySuite();
     bad.spoil(s);
     try {
-      RunJob(s, {"bullet", s.algorithms[0].name, 0}, runs);
+      RunJob(s, {"xpbd", s.algorithms[0].name, 0}, runs);
       ADD_FAILURE() << bad.field << ": accepted";
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find("tiny-suite.yaml: " + bad.field + ": expected"), std::string::npos)

@@ -22,8 +22,8 @@ if ls "$work"/killed/runs/*/done.json >/dev/null 2>&1 && [ "$(ls "$work"/killed/
   echo "note: the run finished before it could be killed" >&2
 fi
 "$exe" run --preset "$suite" --out "$work/killed" --no-estimate --jobs 2 2>"$work/killed.log" || { cat "$work/killed.log"; exit 1; }
-for job in bullet-ppo-seed0 bullet-gail-seed0; do
-  for f in episodes.csv updates.csv config.yaml evaluation-bullet.json policy_field.csv done.json; do
+for job in xpbd-ppo-seed0 xpbd-gail-seed0; do
+  for f in episodes.csv updates.csv config.yaml evaluation-xpbd.json policy_field.csv done.json; do
     cmp "$work/whole/runs/$job/$f" "$work/killed/runs/$job/$f"
   done
 done
@@ -33,10 +33,10 @@ strip_speed() { python3 -c 'import re,sys; print(re.sub(r"<div class=\"table\" i
 diff <(strip_speed "$work/whole/report/index.html") <(strip_speed "$work/killed/report/index.html")
 # Each manifest records the suite's episode cap, so a report of the run folders alone (no
 # --episode-steps; the grid is the suite's) normalises and counts successes as the run's own report does.
-grep -q '"max_episode_steps": 300' "$work/whole/runs/bullet-ppo-seed0/manifest.json"
+grep -q '"max_episode_steps": 300' "$work/whole/runs/xpbd-ppo-seed0/manifest.json"
 # The suite's evaluation records its writer and its first sampling seed (EvaluationSeed(0, test)).
-grep -q '"written_by": "suite"' "$work/whole/runs/bullet-ppo-seed0/evaluation-bullet.json"
-grep -q '"sampling_seed": 1000003' "$work/whole/runs/bullet-ppo-seed0/evaluation-bullet.json"
+grep -q '"written_by": "suite"' "$work/whole/runs/xpbd-ppo-seed0/evaluation-xpbd.json"
+grep -q '"sampling_seed": 1000003' "$work/whole/runs/xpbd-ppo-seed0/evaluation-xpbd.json"
 "$exe" report "$work/whole/runs" --out "$work/plain" --grid 2x2 --no-render >/dev/null
 for t in sample_efficiency training; do diff "$work/whole/report/tables/$t.csv" "$work/plain/tables/$t.csv"; done
 start=$(date +%s.%N)

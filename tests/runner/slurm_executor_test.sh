@@ -24,12 +24,12 @@ for _ in $(seq 1 600); do
 done
 scancel --name retractbench-tiny-variants || true
 wait "$runner" || true  # the executor reports the cancelled jobs as not finished
-echo "first submission: $(grep -cE '^  bullet-[a-z0-9_-]+$' "$work/first.log" || true) job(s) reported unfinished"
+echo "first submission: $(grep -cE '^  xpbd-[a-z0-9_-]+$' "$work/first.log" || true) job(s) reported unfinished"
 "$exe" run --preset "$suite" --out "$work/slurm" --executor slurm --no-estimate 2>"$work/second.log" ||
   { cat "$work/first.log" "$work/second.log"; exit 1; }
 
-for job in bullet-ppo-seed0 bullet-gail-seed0 bullet-ppo-units-m-seed0 bullet-gail-normalize-seed0; do
-  for f in episodes.csv updates.csv config.yaml validation-bullet.json evaluation-bullet.json policy_field.csv done.json; do
+for job in xpbd-ppo-seed0 xpbd-gail-seed0 xpbd-ppo-units-m-seed0 xpbd-gail-normalize-seed0; do
+  for f in episodes.csv updates.csv config.yaml validation-xpbd.json evaluation-xpbd.json policy_field.csv done.json; do
     cmp "$work/local/runs/$job/$f" "$work/slurm/runs/$job/$f"
   done
 done

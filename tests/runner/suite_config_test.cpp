@@ -33,7 +33,7 @@ std::string Edit(const std::string& text, const std::string& from, const std::st
 
 TEST(SuiteConfig, PaperPresetIsThePapersProtocol) {
   const SuiteConfig s = LoadSuite(SuitePath("paper"));
-  EXPECT_EQ(s.backends, (std::vector<std::string>{"bullet", "simbody"}));
+  EXPECT_EQ(s.backends, (std::vector<std::string>{"xpbd", "simbody"}));
   EXPECT_EQ(s.seeds, (std::vector<std::uint64_t>{0, 1, 2}));
   EXPECT_EQ(s.steps, 4'000'000);
   ASSERT_EQ(s.algorithms.size(), 2u);
@@ -47,7 +47,7 @@ TEST(SuiteConfig, PaperPresetIsThePapersProtocol) {
   EXPECT_EQ(s.evaluation.nx * s.evaluation.ny, 49);
   EXPECT_TRUE(s.evaluation.all_backends);
   EXPECT_EQ(s.Jobs().size(), 12u);
-  EXPECT_EQ(s.Jobs()[0].name(), "bullet-ppo-seed0");
+  EXPECT_EQ(s.Jobs()[0].name(), "xpbd-ppo-seed0");
   EXPECT_EQ(s.Jobs()[11].name(), "simbody-gail-seed2");
 }
 
@@ -62,7 +62,7 @@ TEST(SuiteConfig, QuickPresetAppliesOverridesAndEpisodeLength) {
 TEST(SuiteConfig, BadSuitesAreRefusedWithFileLineAndKey) {
   const std::string q = Quick();
   EXPECT_NE(ErrorOf(q + "colour: red\n").find("unknown key 'colour'"), std::string::npos);
-  EXPECT_NE(ErrorOf(Edit(q, "backends: [bullet, simbody]", "backends: [bullet, havok]"))
+  EXPECT_NE(ErrorOf(Edit(q, "backends: [xpbd, simbody]", "backends: [xpbd, havok]"))
                 .find("unknown backend 'havok'"),
             std::string::npos);
   EXPECT_NE(ErrorOf(Edit(q, "grid: [7, 7]", "grid: [7]")).find("evaluation.grid"), std::string::npos);
@@ -154,8 +154,8 @@ TEST(SuiteVariants, JobsKeepTheBaselinesIndicesAndNameFoldersByVariant) {
   std::vector<std::string> names;
   for (const SuiteJob& j : s.Jobs()) names.push_back(j.name());
   EXPECT_EQ(names, (std::vector<std::string>{
-                       "bullet-ppo-seed0", "bullet-ppo-seed1", "bullet-gail-seed0", "bullet-gail-seed1",
-                       "bullet-ppo-normalize-seed0", "bullet-ppo-normalize-seed1", "simbody-ppo-seed0",
+                       "xpbd-ppo-seed0", "xpbd-ppo-seed1", "xpbd-gail-seed0", "xpbd-gail-seed1",
+                       "xpbd-ppo-normalize-seed0", "xpbd-ppo-normalize-seed1", "simbody-ppo-seed0",
                        "simbody-ppo-seed1", "simbody-gail-seed0", "simbody-gail-seed1",
                        "simbody-ppo-normalize-seed0", "simbody-ppo-normalize-seed1"}));
   EXPECT_EQ(plain.Jobs().size(), 8u);
@@ -240,7 +240,7 @@ TEST(SuiteVariants, ValidationNeedsAGridDisjointFromTheEvaluationGrid) {
 
 TEST(SuiteVariants, ScreenPresetIsOneBackendThreeSeedsWithValidation) {
   const SuiteConfig s = LoadSuite(SuitePath("screen"));
-  EXPECT_EQ(s.backends, (std::vector<std::string>{"bullet"}));
+  EXPECT_EQ(s.backends, (std::vector<std::string>{"xpbd"}));
   EXPECT_EQ(s.seeds.size(), 3u);
   EXPECT_GE(s.steps, 1'500'000);
   EXPECT_LE(s.steps, 2'000'000);

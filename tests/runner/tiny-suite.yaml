@@ -2,7 +2,7 @@
 name: tiny
 scene: scenes/phantom-v1.yaml
 demos: demos/expert-35.csv
-backends: [bullet]
+backends: [xpbd]
 seeds: [0]
 steps: 3000
 episode_steps: 300

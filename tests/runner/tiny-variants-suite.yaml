@@ -3,7 +3,7 @@
 name: tiny-variants
 scene: scenes/phantom-v1.yaml
 demos: demos/expert-35.csv
-backends: [bullet]
+backends: [xpbd]
 seeds: [0]
 steps: 3000
 episode_steps: 300

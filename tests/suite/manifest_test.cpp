@@ -33,7 +33,7 @@ TEST(Manifest, RecordsTheCommitTheBinaryWasBuiltFrom) {
 }
 
 TEST(Manifest, HasTheContractFields) {
-  const nlohmann::json m = MakeManifest({"train", "retraction", "ppo", "bullet", 7, 1000});
+  const nlohmann::json m = MakeManifest({"train", "retraction", "ppo", "xpbd", 7, 1000});
   for (const char* key : {"command", "task", "algo", "backend", "seed", "steps", "git_commit",
                           "git_dirty", "libraries", "machine", "start_time"}) {
     EXPECT_TRUE(m.contains(key)) << key;

@@ -36,9 +36,9 @@ TEST(Names, AlgorithmsAreOneList) {
 TEST(Names, BackendsAreTheRegistrysList) {
   for (const std::string& b : BackendNames()) EXPECT_TRUE(IsBackendName(b)) << b;
   EXPECT_FALSE(IsBackendName("havok"));
-  EXPECT_EQ(BackendNamesText(), "bullet, simbody");
+  EXPECT_EQ(BackendNamesText(), "xpbd, simbody");
   EXPECT_NE(ErrorOf([] { BackendParameterSpecs("havok"); })
-                .find("unknown backend 'havok' (expected one of: bullet, simbody)"),
+                .find("unknown backend 'havok' (expected one of: xpbd, simbody)"),
             std::string::npos);
 }
 

@@ -33,11 +33,11 @@ TEST(SuiteOptions, BenchmarksAndComparisonRefuseBadFieldsBeforeAnyWork) {
   const Scene scene = LoadScene(DefaultScenePath());
   EnvBenchmarkOptions e;
   e.grasped_steps = 0;
-  ExpectError([&] { BenchmarkEnv(scene, "bullet", LoadBackendParameters("bullet", DefaultParametersPath("bullet")), e); },
+  ExpectError([&] { BenchmarkEnv(scene, "xpbd", LoadBackendParameters("xpbd", DefaultParametersPath("xpbd")), e); },
               "bench env: grasped_steps: expected");
   CompareOptions c;
   c.benchmark_grasped_steps = -5;
-  ExpectError([&] { CompareBackends(scene, {"bullet"}, c); }, "compare-backends: benchmark_grasped_steps: expected");
+  ExpectError([&] { CompareBackends(scene, {"xpbd"}, c); }, "compare-backends: benchmark_grasped_steps: expected");
   const std::vector<std::pair<std::string, std::function<void(TrainBenchmarkOptions&)>>> table = {
       {"algo", [](TrainBenchmarkOptions& o) { o.algo = "sac"; }},
       {"steps", [](TrainBenchmarkOptions& o) { o.steps = 0; }},
@@ -50,7 +50,7 @@ TEST(SuiteOptions, BenchmarksAndComparisonRefuseBadFieldsBeforeAnyWork) {
   for (const auto& [field, spoil] : table) {
     TrainBenchmarkOptions o;
     spoil(o);
-    ExpectError([&] { BenchmarkTrain(scene, "bullet", o); }, "bench train: " + field + ": expected");
+    ExpectError([&] { BenchmarkTrain(scene, "xpbd", o); }, "bench train: " + field + ": expected");
   }
 }
 
@@ -60,7 +60,7 @@ TEST(SuiteOptions, PoliciesAndPolicyFieldRefuseBadFields) {
   x.hover_clearance = -1e-3;
   ExpectError([&] { ExpertPolicy p(x); }, "expert: hover_clearance: expected");
 
-  RetractionEnvironment env(std::make_unique<RetractionTask>(scene, MakeBackend("bullet", scene)));
+  RetractionEnvironment env(std::make_unique<RetractionTask>(scene, MakeBackend("xpbd", scene)));
   WarmStartDemoOptions w;
   w.action_noise = -0.1;
   Rng rng(1);

@@ -15,7 +15,7 @@ class TrainBenchmarkTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     scene_ = std::make_unique<Scene>(LoadScene(DefaultScenePath()));
-    env_ = MakeRetractionEnvironment(*scene_, "bullet");
+    env_ = MakeRetractionEnvironment(*scene_, "xpbd");
   }
   static void TearDownTestSuite() {
     env_.reset();
@@ -85,7 +85,7 @@ TEST_F(TrainBenchmarkTest, TinyRunReportsSharesThatAddUp) {
   o.steps = 1200;
   o.warm_start_demos.episodes = 12;
   o.run_dir = dir / "run";
-  const TrainBenchmark b = BenchmarkTrain(*scene_, "bullet", o);
+  const TrainBenchmark b = BenchmarkTrain(*scene_, "xpbd", o);
   EXPECT_EQ(b.steps, 1200);
   EXPECT_GE(b.updates, 2);
   EXPECT_TRUE(std::filesystem::exists(dir / "run" / "manifest.json"));

@@ -15,7 +15,7 @@ class EpisodeTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     scene_ = std::make_unique<Scene>(LoadScene(DefaultScenePath()));
-    task_ = std::make_unique<RetractionTask>(*scene_, MakeBackend("bullet", *scene_));
+    task_ = std::make_unique<RetractionTask>(*scene_, MakeBackend("xpbd", *scene_));
   }
   static void TearDownTestSuite() {
     task_.reset();
@@ -66,7 +66,7 @@ TEST_F(EpisodeTest, TheSameEpisodeTwiceGivesIdenticalJson) {
   const std::string b = ToJson(RunEpisode(*task_, expert, {30e-3, 10e-3, 55e-3}, 0)).dump();
   EXPECT_EQ(a, b);
   // A fresh backend (new world, new settle) gives the same numbers too.
-  RetractionTask fresh(*scene_, MakeBackend("bullet", *scene_));
+  RetractionTask fresh(*scene_, MakeBackend("xpbd", *scene_));
   EXPECT_EQ(ToJson(RunEpisode(fresh, expert, {30e-3, 10e-3, 55e-3}, 0)).dump(), a);
   const std::string r1 = ToJson(RunEpisode(*task_, random, {0, 0, 40e-3}, 11)).dump();
   const std::string r2 = ToJson(RunEpisode(*task_, random, {0, 0, 40e-3}, 11)).dump();
@@ -75,7 +75,7 @@ TEST_F(EpisodeTest, TheSameEpisodeTwiceGivesIdenticalJson) {
 
 TEST_F(EpisodeTest, ExposureIsMeasuredAtSuccess) {
   Renderer renderer(*scene_);
-  RetractionTask task(*scene_, MakeBackend("bullet", *scene_));
+  RetractionTask task(*scene_, MakeBackend("xpbd", *scene_));
   task.set_exposure_function(RasterExposure(renderer));
   ExpertPolicy expert;
   AttachmentPolicy attachment;
@@ -98,7 +98,7 @@ TEST_F(EpisodeTest, JsonHasTheContractFields) {
                           "return", "max_strain", "tear", "exposure"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
-  EXPECT_EQ(j["backend"], "bullet");
+  EXPECT_EQ(j["backend"], "xpbd");
   EXPECT_NEAR(j["start_mm"][0].get<double>(), 20.0, 1e-12);
 }
 

@@ -55,7 +55,7 @@ TEST(PolicyProbabilities, SumToOnePerBranchAndAgreeWithTheSampledLogProb) {
 
 TEST(PolicyField, TaskStateAtIsWhatTheTaskObserves) {
   const Scene scene = LoadScene(DefaultScenePath());
-  RetractionTask task(scene, MakeBackend("bullet", scene));
+  RetractionTask task(scene, MakeBackend("xpbd", scene));
   const Eigen::Vector3d start(12e-3, -7e-3, 48e-3);
   task.Reset(start);
   EXPECT_EQ(task.State(), TaskStateAt(scene, start, false));

@@ -11,12 +11,12 @@
 namespace rb {
 namespace {
 
-// One settled Bullet flap shared by the tests of this file (settling takes ~0.3 s).
+// One settled xpbd flap shared by the tests of this file (settling takes ~0.3 s).
 class TaskTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     const Scene scene = LoadScene(DefaultScenePath());
-    task_ = std::make_unique<RetractionTask>(scene, MakeBackend("bullet", scene));
+    task_ = std::make_unique<RetractionTask>(scene, MakeBackend("xpbd", scene));
   }
   static void TearDownTestSuite() { task_.reset(); }
   static std::unique_ptr<RetractionTask> task_;

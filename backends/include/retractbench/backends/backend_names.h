@@ -6,7 +6,7 @@
 namespace rb {
 
 bool IsBackendName(const std::string& name);
-// The names for messages: "bullet, simbody".
+// The names for messages: "xpbd, simbody".
 std::string BackendNamesText();
 
 }  // namespace rb

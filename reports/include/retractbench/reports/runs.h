@@ -86,7 +86,7 @@ struct PolicyFieldRecord {
 PolicyFieldRecord ReadPolicyField(const std::filesystem::path& path);
 
 struct RunRecord {
-  std::string name;  // the folder's name, e.g. "bullet-ppo-seed1"
+  std::string name;  // the folder's name, e.g. "xpbd-ppo-seed1"
   std::filesystem::path dir;
   // algo: the report's label, the manifest's algo or, for a suite variant, its variant name.
   std::string algo, backend;

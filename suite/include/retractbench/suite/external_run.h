@@ -12,9 +12,9 @@
 namespace rb {
 
 struct ExternalRunOptions {
-  std::filesystem::path out;      // the run folder, e.g. runs/bullet-mine-seed0; required
+  std::filesystem::path out;      // the run folder, e.g. runs/xpbd-mine-seed0; required
   std::string name = "external";  // the manifest's algo: common/names.h's rule, not ppo or gail
-  std::string backend = "bullet";  // evaluation backend (and the run's, for a new folder)
+  std::string backend = "xpbd";  // evaluation backend (and the run's, for a new folder)
   std::string grid;                // NXxNY; empty: the scene's (7x7, the paper's 49 starts)
   int episode_steps = 0;           // episode limit in steps; 0: the scene's (2500)
   std::uint64_t seed = 0;          // episode i gets seed + i; recorded as the manifest's seed

@@ -10,7 +10,7 @@
 namespace rb {
 
 struct FakeRunsOptions {
-  std::vector<std::string> backends = {"bullet", "simbody"};
+  std::vector<std::string> backends = {"xpbd", "simbody"};
   std::vector<std::string> algos = {"ppo", "gail"};
   int seeds = 3;
   std::int64_t steps = 4'000'000;

@@ -1,9 +1,9 @@
-# Hand-set parameters of the bullet tissue backend: the start (and "before") of
-# `retractbench calibrate --backend bullet`. Physical values of a soft silicone from its datasheet
+# Hand-set parameters of the xpbd tissue backend: the start (and "before") of
+# `retractbench calibrate --backend xpbd`. Physical values of a soft silicone from its datasheet
 # (E 70 kPa, nu 0.47, t 3 mm; unverified, see docs/calibration.md), not fitted to anything:
 # E t = 210 N/m, shear a third of it, D = E t^3 / (12 (1 - nu^2)) = 2.0e-4 N m.
 # Solver settings as shipped: 8 XPBD substeps of one sweep (16 sweeps in one step before issue 17).
-backend: bullet
+backend: xpbd
 provenance: "hand-set: soft-silicone datasheet values (E 70 kPa, nu 0.47, t 3 mm), not calibrated"
 parameters:
   stretch_stiffness: 210

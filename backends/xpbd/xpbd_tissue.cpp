@@ -1,4 +1,4 @@
-#include "bullet/bullet_tissue.h"
+#include "xpbd/xpbd_tissue.h"
 
 #include <BulletCollision/CollisionShapes/btConvexInternalShape.h>
 #include <BulletSoftBody/btSoftBody.h>
@@ -11,14 +11,14 @@
 #include <chrono>
 #include <functional>
 
-#include "bullet/substep_loops.h"
-#include "bullet/xpbd_sheet.h"
+#include "xpbd/substep_loops.h"
+#include "xpbd/xpbd_sheet.h"
 #include "retractbench/backends/sheet_elasticity.h"
 #include "retractbench/common/error.h"
 
 namespace rb {
 
-std::vector<ParameterSpec> BulletParameterSpecs() {
+std::vector<ParameterSpec> XpbdParameterSpecs() {
   return {
       // Hand-set defaults: a soft silicone of E = 70 kPa, nu = 0.47, t = 3 mm (Ecoflex 00-30-like,
       // unverified datasheet values; docs/calibration.md): E t = 210 N/m,
@@ -33,13 +33,13 @@ std::vector<ParameterSpec> BulletParameterSpecs() {
        "friction against kidney and tumour: a contact removes a node's sliding up to friction "
        "times its normal correction (position-based Coulomb)"},
       {"damping", "1", 0.0, 0.99, 0.05, false, false,
-       "kDP, velocity damping per Bullet step (dt-dependent; fixed, not calibrated)"},
+       "kDP, velocity damping per collision step (dt-dependent; fixed, not calibrated)"},
       {"nodes_x", "1", 5, 101, 21, false, true, "lattice nodes along the flap's x extent"},
       {"nodes_y", "1", 5, 101, 21, false, true, "lattice nodes along the flap's y extent"},
       {"step_s", "s", 1e-3, 0.1, 1.0 / 60, false, false, "simulated time per environment step"},
-      {"substeps", "1", 1, 20, 1, false, true, "Bullet steps per environment step"},
+      {"substeps", "1", 1, 20, 1, false, true, "collision steps (Bullet's contact detection, then our XPBD solve) per environment step"},
       {"xpbd_substeps", "1", 1, 200, 8, false, true,
-       "XPBD substeps per Bullet step (Macklin et al. 2019); contacts are found once per Bullet step"},
+       "XPBD substeps per collision step (Macklin et al. 2019); contacts are found once per collision step"},
       {"xpbd_iterations", "1", 1, 200, 1, false, true,
        "Gauss-Seidel sweeps per XPBD substep (alternating direction) of membrane, bending and contacts"},
       {"margin_mm", "mm", 0.1, 5.0, 2.0, false, false,
@@ -153,9 +153,9 @@ class EllipsoidShape final : public btConvexInternalShape {
   btVector3 a_;  // semi-axes, m
 };
 
-class BulletTissue final : public TissueBackend {
+class XpbdTissue final : public TissueBackend {
  public:
-  BulletTissue(const Scene& scene, const Parameters& params, const BulletOptions& options)
+  XpbdTissue(const Scene& scene, const Parameters& params, const XpbdOptions& options)
       : scene_(scene),
         params_(params),
         lattice_(MakeFlapLattice(scene, params.GetInt("nodes_x"), params.GetInt("nodes_y"))),
@@ -174,9 +174,9 @@ class BulletTissue final : public TissueBackend {
     BuildBody(initial);
   }
 
-  ~BulletTissue() override { Teardown(); }
+  ~XpbdTissue() override { Teardown(); }
 
-  std::string name() const override { return "bullet"; }
+  std::string name() const override { return "xpbd"; }
   const FlapLattice& lattice() const override { return lattice_; }
   const Parameters& parameters() const override { return params_; }
   double step_duration() const override { return dt_ * substeps_; }
@@ -227,7 +227,7 @@ class BulletTissue final : public TissueBackend {
   // the field's cells are exact functions of the (static) shapes, so keeping them changes no
   // number and saves recomputing them every episode.
   void Restore(const TissueState& s) override {
-    CheckRestorable(s, lattice_, "bullet");
+    CheckRestorable(s, lattice_, "xpbd");
     world_->removeSoftBody(body_.get());
     body_.reset();
     BuildBody(s);
@@ -236,7 +236,7 @@ class BulletTissue final : public TissueBackend {
   void Grasp(const std::vector<int>& nodes, const Eigen::Vector3d& tip) override {
     Release();
     for (int i : nodes) {
-      if (i < 0 || i >= lattice_.size()) throw Error("bullet: grasp of a node out of range");
+      if (i < 0 || i >= lattice_.size()) throw Error("xpbd: grasp of a node out of range");
       if (lattice_.is_pinned[i]) continue;
       grasped_.push_back(i);
       offsets_.push_back(Ei(body_->m_nodes[i].m_x) - tip);
@@ -576,13 +576,13 @@ class BulletTissue final : public TissueBackend {
 
 }  // namespace
 
-std::unique_ptr<TissueBackend> MakeBulletTissue(const Scene& scene, const Parameters& parameters) {
-  return MakeBulletTissue(scene, parameters, BulletOptions{});
+std::unique_ptr<TissueBackend> MakeXpbdTissue(const Scene& scene, const Parameters& parameters) {
+  return MakeXpbdTissue(scene, parameters, XpbdOptions{});
 }
 
-std::unique_ptr<TissueBackend> MakeBulletTissue(const Scene& scene, const Parameters& parameters,
-                                                const BulletOptions& options) {
-  return std::make_unique<BulletTissue>(scene, parameters, options);
+std::unique_ptr<TissueBackend> MakeXpbdTissue(const Scene& scene, const Parameters& parameters,
+                                                const XpbdOptions& options) {
+  return std::make_unique<XpbdTissue>(scene, parameters, options);
 }
 
 }  // namespace rb

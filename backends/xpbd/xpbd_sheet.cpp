@@ -1,4 +1,4 @@
-#include "bullet/xpbd_sheet.h"
+#include "xpbd/xpbd_sheet.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>

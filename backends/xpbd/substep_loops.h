@@ -1,11 +1,11 @@
 #pragma once
-// The per-substep node loops of the Bullet backend's XPBD solve (BulletTissue::Solve) over flat
+// The per-substep node loops of the xpbd backend's XPBD solve (XpbdTissue::Solve) over flat
 // arrays, three doubles per node (x, y, z), so that they vectorise: the velocity update has three
 // divisions per node. Element-wise IEEE operations only, so every XpbdKernels path gives the same
 // bits.
 #include <vector>
 
-#include "bullet/xpbd_sheet.h"
+#include "xpbd/xpbd_sheet.h"
 
 namespace rb {
 

@@ -1,4 +1,4 @@
-#include "bullet/substep_loops.h"
+#include "xpbd/substep_loops.h"
 
 namespace rb {
 namespace {

@@ -1,4 +1,4 @@
-// Bullet-specific physics checks (the conformance suite checks what every backend must do).
+// xpbd-specific physics checks (the conformance suite checks what every backend must do).
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -9,11 +9,11 @@
 namespace rb {
 namespace {
 
-class BulletTest : public ::testing::Test {
+class XpbdTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     scene_ = std::make_unique<Scene>(LoadScene(DefaultScenePath()));
-    backend_ = MakeBackend("bullet", *scene_);
+    backend_ = MakeBackend("xpbd", *scene_);
   }
   static void TearDownTestSuite() {
     backend_.reset();
@@ -23,10 +23,10 @@ class BulletTest : public ::testing::Test {
   static std::unique_ptr<Scene> scene_;
   static std::unique_ptr<TissueBackend> backend_;
 };
-std::unique_ptr<Scene> BulletTest::scene_;
-std::unique_ptr<TissueBackend> BulletTest::backend_;
+std::unique_ptr<Scene> XpbdTest::scene_;
+std::unique_ptr<TissueBackend> XpbdTest::backend_;
 
-TEST_F(BulletTest, RestLiesOnKidneyWithoutPenetratingMoreThanOneMillimetre) {
+TEST_F(XpbdTest, RestLiesOnKidneyWithoutPenetratingMoreThanOneMillimetre) {
   const auto& x = backend_->positions();
   Ellipsoid shrunk = scene_->kidney;
   shrunk.semi_axes.array() -= 1e-3;
@@ -42,7 +42,7 @@ TEST_F(BulletTest, RestLiesOnKidneyWithoutPenetratingMoreThanOneMillimetre) {
   EXPECT_GT(touching, backend_->lattice().size() / 3);
 }
 
-TEST_F(BulletTest, PinnedEdgeDoesNotMoveAndRestIsAtRest) {
+TEST_F(XpbdTest, PinnedEdgeDoesNotMoveAndRestIsAtRest) {
   const FlapLattice& L = backend_->lattice();
   const auto& x = backend_->positions();
   for (int i : L.pinned) EXPECT_EQ(x[i], L.draped[i]);
@@ -60,11 +60,11 @@ TEST_F(BulletTest, PinnedEdgeDoesNotMoveAndRestIsAtRest) {
   for (int i : L.pinned) EXPECT_EQ(backend_->positions()[i], L.draped[i]);
 }
 
-TEST_F(BulletTest, RestStrainIsSmall) {
+TEST_F(XpbdTest, RestStrainIsSmall) {
   EXPECT_LT(MaxStrain(backend_->lattice(), backend_->positions()), 0.1);
 }
 
-TEST_F(BulletTest, GraspedNodesFollowTheTipExactly) {
+TEST_F(XpbdTest, GraspedNodesFollowTheTipExactly) {
   const auto& x = backend_->positions();
   const FlapLattice& L = backend_->lattice();
   const int node = L.Index(L.nx / 2, L.ny / 2);
@@ -79,7 +79,7 @@ TEST_F(BulletTest, GraspedNodesFollowTheTipExactly) {
   EXPECT_GT(MaxStrain(L, backend_->positions()), 0.01);
 }
 
-TEST_F(BulletTest, SaveRestoreContinuesBitForBit) {
+TEST_F(XpbdTest, SaveRestoreContinuesBitForBit) {
   const FlapLattice& L = backend_->lattice();
   const int node = L.Index(L.nx * 2 / 3, L.ny / 2);
   Eigen::Vector3d tip = backend_->positions()[node] + Eigen::Vector3d(0, 0, 2e-3);
@@ -102,8 +102,8 @@ TEST_F(BulletTest, SaveRestoreContinuesBitForBit) {
   EXPECT_EQ(backend_->grasped(), std::vector<int>{node});
 }
 
-TEST_F(BulletTest, ParametersOutOfBoundsAreRefusedByName) {
-  Parameters p(BackendParameterSpecs("bullet"));
+TEST_F(XpbdTest, ParametersOutOfBoundsAreRefusedByName) {
+  Parameters p(BackendParameterSpecs("xpbd"));
   try {
     p.Set("stretch_stiffness", 6000.0);  // above 5000 N/m
     FAIL();

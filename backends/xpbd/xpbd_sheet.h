@@ -1,5 +1,5 @@
 #pragma once
-// The Bullet backend's XPBD solve of the flap's elasticity (sheet_elasticity.h: membrane springs
+// The xpbd backend's XPBD solve of the flap's elasticity (sheet_elasticity.h: membrane springs
 // and plate-bending hinges), laid out for speed: per-constraint coefficients prepared once per
 // time step and inverse-mass set instead of per sweep, and one normal per node (all hinges at a
 // node share it: their tangents depend only on the node) instead of one per hinge. A sweep does

@@ -1,4 +1,4 @@
-// The Bullet backend's SIMD paths (XpbdKernels, backends/bullet/xpbd_sheet.h) must give the same
+// The xpbd backend's SIMD paths (XpbdKernels, backends/xpbd/xpbd_sheet.h) must give the same
 // bits: the same grasped episode, from settling through a drag, release and relaxation, run with
 // the dispatch forced to each path this CPU supports, must end with identical node positions and
 // velocities. (Paths the CPU lacks are skipped by name, not faked.)
@@ -9,8 +9,8 @@
 #include <memory>
 #include <vector>
 
-#include "bullet/bullet_tissue.h"
-#include "bullet/xpbd_sheet.h"
+#include "xpbd/xpbd_tissue.h"
+#include "xpbd/xpbd_sheet.h"
 #include "retractbench/backends/tissue.h"
 #include "retractbench/common/error.h"
 
@@ -23,9 +23,9 @@ struct Episode {
 };
 
 Episode RunEpisode(const Scene& scene, const Parameters& params, XpbdKernels kernels) {
-  BulletOptions options;
+  XpbdOptions options;
   options.kernels = kernels;
-  std::unique_ptr<TissueBackend> b = MakeBulletTissue(scene, params, options);
+  std::unique_ptr<TissueBackend> b = MakeXpbdTissue(scene, params, options);
   Episode e;
   e.settle = b->Settle();
   const FlapLattice& L = b->lattice();
@@ -42,9 +42,9 @@ Episode RunEpisode(const Scene& scene, const Parameters& params, XpbdKernels ker
   return e;
 }
 
-TEST(BulletKernels, EveryPathGivesTheSameBitsAsScalar) {
+TEST(XpbdKernels, EveryPathGivesTheSameBitsAsScalar) {
   const Scene scene = LoadScene(DefaultScenePath());
-  const Parameters params = LoadBackendParameters("bullet", DefaultParametersPath("bullet"));
+  const Parameters params = LoadBackendParameters("xpbd", DefaultParametersPath("xpbd"));
   const Episode scalar = RunEpisode(scene, params, XpbdKernels::kScalar);
   double moved = 0;
   for (size_t i = 0; i < scalar.end.x.size(); ++i) moved = std::max(moved, scalar.end.v[i].norm());
@@ -69,7 +69,7 @@ TEST(BulletKernels, EveryPathGivesTheSameBitsAsScalar) {
   EXPECT_GE(compared, 1);
 }
 
-TEST(BulletKernels, AutoTakesASupportedPathAndUnsupportedOnesAreRefused) {
+TEST(XpbdKernels, AutoTakesASupportedPathAndUnsupportedOnesAreRefused) {
   const Scene scene = LoadScene(DefaultScenePath());
   const FlapLattice L = MakeFlapLattice(scene, 5, 5);
   const XpbdSheet sheet(MakeSheetSprings(L, 60, 15), MakeBendingHinges(L), L.size(), 7e-5);
