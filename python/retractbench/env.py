@@ -5,6 +5,7 @@ import copy
 import numpy as np
 
 from . import _core
+from . import base as _base
 from . import spaces as _spaces
 
 try:  # optional: with gymnasium the spaces and the base class are gymnasium's own
@@ -13,7 +14,7 @@ except ImportError:  # pragma: no cover - exercised where gymnasium is absent (D
     _gym = None
 
 ENV_ID = "Retraction-v0"
-_Base = _gym.Env if _gym is not None else object
+_Base = _gym.Env if _gym is not None else _base.Env
 
 
 def _space_module():
@@ -60,7 +61,7 @@ class RetractionEnv(_Base):
     Observation: 12 float64 (cm; gripper 0/1), the paper's state. Action: MultiDiscrete([3, 3, 3]),
     per axis 0 = stay, 1 = -0.5 mm, 2 = +0.5 mm. terminated: success (grasped and within 2 mm of
     the target); truncated: max_episode_steps reached. info: grasped, grasped_now, slipped, tear,
-    success, exposure (TE at success, else NaN), max_strain, steps, tip_mm.
+    success, max_strain, steps, tip_mm, and exposure (TE) only at a success where it was measured.
     reset options: {"start_mm": [x, y, z]} starts there instead of a sampled training start.
     """
 
@@ -97,8 +98,9 @@ class RetractionEnv(_Base):
                     raise ValueError(f"options['start_mm']: expected 3 finite numbers (mm), "
                                      f"got {options['start_mm']!r}")
                 start = tuple(float(v) for v in start)
-        if _gym is not None:
-            super().reset(seed=seed)  # gymnasium's bookkeeping (np_random); our sampler is in C++
+        # gymnasium's bookkeeping (np_random, which its checker inspects; its seeding takes a
+        # Python int only); the start sampler is in C++.
+        super().reset(seed=None if seed is None else int(seed))
         obs, info = self._core.reset(None if seed is None else int(seed), start)
         self._reset_called = True
         return obs, _info(info)
@@ -142,10 +144,6 @@ class RetractionEnv(_Base):
         other = RetractionEnv.__new__(RetractionEnv)
         other.__setstate__(copy.deepcopy(self.__getstate__(), memo))
         return other
-
-    @property
-    def unwrapped(self):
-        return self
 
 
 def make(env_id=ENV_ID, **kwargs):

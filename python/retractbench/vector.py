@@ -27,9 +27,11 @@ def _autoreset_mode():
 
 class RetractionVectorEnv(_Base):
     """reset(seed=None) -> (obs[N, 12], infos); step(actions[N, 3]) ->
-    (obs, rewards, terminations, truncations, infos); infos holds one array per key
-    (grasped, grasped_now, slipped, tear, success, exposure, max_strain, steps, tip_mm,
-    autoreset). reset(seed=s) seeds sub-environment i with s + i."""
+    (obs, rewards, terminations, truncations, infos). infos is what gymnasium's SyncVectorEnv
+    makes of the N single environments' infos: one array per key (grasped, grasped_now, slipped,
+    tear, success, max_strain, steps, tip_mm) with its mask "_key" of the environments that have
+    it; "exposure" only when some environment measured it (0.0 where "_exposure" is False); and
+    "autoreset" (with "_autoreset", all True). reset(seed=s) seeds sub-environment i with s + i."""
 
     metadata = {"render_modes": [], "autoreset_mode": _autoreset_mode()}
 
@@ -58,11 +60,12 @@ class RetractionVectorEnv(_Base):
         self._reset_called = False
 
     def reset(self, *, seed=None, options=None):
-        """options: None or {"start_mm": array (num_envs, 3)}, one start per environment."""
+        """options: None, {} or {"start_mm": array (num_envs, 3)}, one start per environment."""
         starts = []
         if options is not None:
-            if not isinstance(options, dict) or set(options) != {"start_mm"}:
+            if not isinstance(options, dict) or set(options) - {"start_mm"}:
                 raise ValueError(f"options: expected None or {{'start_mm': array ({self.num_envs}, 3)}}")
+        if options and "start_mm" in options:
             s = np.asarray(options["start_mm"], dtype=np.float64)
             if s.shape != (self.num_envs, 3) or not np.all(np.isfinite(s)):
                 raise ValueError(f"options['start_mm']: expected shape ({self.num_envs}, 3), finite (mm), "

@@ -2,6 +2,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -51,7 +53,7 @@ StepOutcome EnvCore::Outcome(const TaskState& s) const {
   o.grasped = t.grasped();
   o.tear = t.tear();
   o.success = t.success();
-  o.exposure = t.exposure();
+  if (std::isfinite(t.exposure())) o.exposure = t.exposure();  // the task's NaN: not measured
   o.max_strain = t.max_strain();
   o.steps = t.steps();
   for (int i = 0; i < 3; ++i) o.tip_mm[i] = t.tip()[i] * 1e3;
@@ -173,17 +175,32 @@ void EnvCore::SetState(const std::string& text) {
 }
 
 std::array<std::array<double, 12>, 2> EnvCore::ObservationBounds(const Scene& scene) {
-  const double cm = 100.0;  // TaskStateAt's scale
+  const double scale = scene.task.observation_scale;
+  const Eigen::Vector3d lo = scene.workspace.min * scale, hi = scene.workspace.max * scale;
   std::array<std::array<double, 12>, 2> b{};
-  for (int i = 0; i < 3; ++i) {
-    b[0][i] = scene.workspace.min[i] * cm;
-    b[1][i] = scene.workspace.max[i] * cm;
-  }
   const TaskState fixed = TaskStateAt(scene, scene.workspace.min, false);
-  for (int i = 3; i < 9; ++i) b[0][i] = b[1][i] = fixed[i];
-  // Both distances are between points of the workspace box (q and p_T lie inside it).
+  for (int i = 0; i < 3; ++i) {
+    b[0][i] = lo[i];
+    b[1][i] = hi[i];
+    for (int k : {3, 6}) {  // q and p_T: the observation's own doubles, so the box holds them
+      b[0][k + i] = std::min(lo[i], fixed[k + i]);
+      b[1][k + i] = std::max(hi[i], fixed[k + i]);
+    }
+  }
+  // |p_t - q| and |p_t - p_T| with p_t in the workspace: at most the distance to its farthest
+  // corner, computed as TaskStateAt computes the distances (rounding is monotone, so the bound
+  // holds for the computed values too).
+  const auto farthest = [&](const Eigen::Vector3d& p) {
+    Eigen::Vector3d corner;
+    for (int i = 0; i < 3; ++i) {
+      corner[i] = p[i] - scene.workspace.min[i] > scene.workspace.max[i] - p[i] ? scene.workspace.min[i]
+                                                                                 : scene.workspace.max[i];
+    }
+    return (corner - p).norm() * scale;
+  };
   b[0][9] = b[0][10] = 0;
-  b[1][9] = b[1][10] = scene.workspace.Diagonal() * cm;
+  b[1][9] = farthest(scene.tumour.centre);
+  b[1][10] = farthest(scene.target);
   b[0][11] = 0;
   b[1][11] = 1;
   return b;

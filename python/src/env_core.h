@@ -37,7 +37,7 @@ struct StepOutcome {
   bool slipped = false;       // the grasp slipped free in this step (strain over slip_strain)
   bool tear = false;          // the episode's largest strain is over tear_strain so far
   bool success = false;       // grasped and within success_distance of p_T: terminated
-  double exposure = NAN;      // TE measured at success; NaN otherwise
+  std::optional<double> exposure;  // TE measured at success; empty otherwise (never NaN)
   double max_strain = 0;
   int steps = 0;              // steps of the episode so far
   std::array<double, 3> tip_mm{};
@@ -74,7 +74,11 @@ class EnvCore {
   const Scene& scene() const { return scene_; }
   RetractionTask& task() { return env_->task(); }
 
-  // Bounds of the 12 observations (cm and 0/1), from the scene: workspace, q, p_T, distances.
+  // Bounds of the 12 observations (scaled as TaskStateAt, and 0/1), from the scene: the tip in
+  // the workspace; q and p_T in the workspace box too (grown to hold them), not their exact
+  // values, since an interval of width zero makes gymnasium warn and bound-based rescaling
+  // (gymnasium's RescaleObservation) divide by zero; distances up to the farthest workspace
+  // corner from q and from p_T.
   static std::array<std::array<double, 12>, 2> ObservationBounds(const Scene& scene);
 
  private:

@@ -6,7 +6,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cstring>
+#include <string>
 #include <nlohmann/json.hpp>
 
 #include "env_core.h"
@@ -40,6 +42,15 @@ py::array_t<double> Observation(const rb::TaskState& s) {
   return a;
 }
 
+// The mask "_key" of a key every environment has.
+py::array_t<bool> AllTrue(py::ssize_t n) {
+  py::array_t<bool> a(n);
+  std::fill(a.mutable_data(), a.mutable_data() + n, true);
+  return a;
+}
+
+// "exposure" only once measured: a NaN placeholder would never equal itself, and gymnasium's
+// check_env would find two identical episodes' infos different.
 py::dict Info(const StepOutcome& o) {
   py::dict d;
   d["grasped"] = o.grasped;
@@ -47,20 +58,23 @@ py::dict Info(const StepOutcome& o) {
   d["slipped"] = o.slipped;
   d["tear"] = o.tear;
   d["success"] = o.success;
-  d["exposure"] = o.exposure;
+  if (o.exposure) d["exposure"] = *o.exposure;
   d["max_strain"] = o.max_strain;
   d["steps"] = o.steps;
   d["tip_mm"] = py::make_tuple(o.tip_mm[0], o.tip_mm[1], o.tip_mm[2]);
   return d;
 }
 
-// Per-key arrays over the environments (gymnasium's vector info layout).
+// What gymnasium's SyncVectorEnv (VectorEnv._add_info) makes of the N infos of Info(): per key
+// an array over the environments and a mask "_key" of those that have it; "exposure" only if
+// some environment measured it, 0.0 where it did not.
 py::dict VecInfo(const std::vector<StepOutcome>& outs) {
   const py::ssize_t n = static_cast<py::ssize_t>(outs.size());
-  py::array_t<bool> grasped(n), grasped_now(n), slipped(n), tear(n), success(n);
+  py::array_t<bool> grasped(n), grasped_now(n), slipped(n), tear(n), success(n), measured(n);
   py::array_t<double> exposure(n), max_strain(n);
   py::array_t<std::int64_t> steps(n);
   py::array_t<double> tip({n, static_cast<py::ssize_t>(3)});
+  bool any_measured = false;
   for (py::ssize_t i = 0; i < n; ++i) {
     const StepOutcome& o = outs[i];
     grasped.mutable_at(i) = o.grasped;
@@ -68,21 +82,30 @@ py::dict VecInfo(const std::vector<StepOutcome>& outs) {
     slipped.mutable_at(i) = o.slipped;
     tear.mutable_at(i) = o.tear;
     success.mutable_at(i) = o.success;
-    exposure.mutable_at(i) = o.exposure;
+    measured.mutable_at(i) = o.exposure.has_value();
+    exposure.mutable_at(i) = o.exposure.value_or(0.0);
+    any_measured = any_measured || o.exposure.has_value();
     max_strain.mutable_at(i) = o.max_strain;
     steps.mutable_at(i) = o.steps;
     for (int k = 0; k < 3; ++k) tip.mutable_at(i, k) = o.tip_mm[k];
   }
   py::dict d;
-  d["grasped"] = grasped;
-  d["grasped_now"] = grasped_now;
-  d["slipped"] = slipped;
-  d["tear"] = tear;
-  d["success"] = success;
-  d["exposure"] = exposure;
-  d["max_strain"] = max_strain;
-  d["steps"] = steps;
-  d["tip_mm"] = tip;
+  const auto put = [&](const char* key, const py::object& values) {
+    d[key] = values;
+    d[(std::string("_") + key).c_str()] = AllTrue(n);
+  };
+  put("grasped", grasped);
+  put("grasped_now", grasped_now);
+  put("slipped", slipped);
+  put("tear", tear);
+  put("success", success);
+  if (any_measured) {
+    d["exposure"] = exposure;
+    d["_exposure"] = measured;
+  }
+  put("max_strain", max_strain);
+  put("steps", steps);
+  put("tip_mm", tip);
   return d;
 }
 
@@ -200,6 +223,7 @@ PYBIND11_MODULE(_core, m) {
         for (size_t i = 0; i < autoreset.size(); ++i) reset.mutable_at(i) = autoreset[i] != 0;
         py::dict info = r[4];
         info["autoreset"] = reset;
+        info["_autoreset"] = AllTrue(reset.size());
         return r;
       });
 

@@ -2,7 +2,6 @@
 terminated vs truncated, rendering, bad arguments, checkpoints."""
 
 import copy
-import math
 import pickle
 
 import numpy as np
@@ -79,27 +78,35 @@ def test_step_types_and_truncation():
         env.step([0, 0, 0])
 
 
-def test_termination_on_success_with_exposure(env):
-    obs, _ = env.reset(options={"start_mm": [20, 0, 50]})
-    ret, steps = 0.0, 0
+def _expert_episode(env):
+    env.reset(options={"start_mm": [20, 0, 50]})
+    steps = 0
     while True:
         obs, reward, terminated, truncated, info = env.step(env.expert_action())
-        ret += reward
         steps += 1
         if terminated or truncated:
-            break
+            return reward, terminated, truncated, info, steps
+        assert "exposure" not in info  # not measured before success
+
+
+def test_termination_on_success_with_exposure(env):
+    reward, terminated, truncated, info, steps = _expert_episode(env)
     assert terminated and not truncated
     assert info["success"] and info["grasped_now"] is False
-    assert 0.0 < info["exposure"] <= 1.0
+    assert type(info["exposure"]) is float and 0.0 < info["exposure"] <= 1.0
     assert info["tear"] in (True, False) and info["max_strain"] > 0
     assert -0.5 < reward <= 0  # grasped branch of eq. 2
     assert steps < 500
 
 
-def test_exposure_nan_unless_success(env):
-    env.reset(seed=1)
+def test_exposure_only_when_measured(env):
+    _, info = env.reset(seed=1)
+    assert "exposure" not in info
     _, _, _, _, info = env.step([0, 0, 0])
-    assert math.isnan(info["exposure"]) and not info["success"]
+    assert "exposure" not in info and not info["success"]
+    # Without the renderer a success has no exposure either (no NaN placeholder).
+    _, terminated, _, info, _ = _expert_episode(retractbench.make(backend="bullet", measure_exposure=False))
+    assert terminated and info["success"] and "exposure" not in info
 
 
 def test_render(env):

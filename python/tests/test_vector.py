@@ -82,3 +82,4 @@ def test_vector_success_measures_exposure_in_worker_threads():
         _, _, term, trunc, vinfo = vec.step(np.stack([a, a]))
         assert term.all() == (t == len(actions) - 1)
     assert term.all() and np.all(vinfo["exposure"] == info["exposure"]) and vinfo["success"].all()
+    assert vinfo["_exposure"].all()
