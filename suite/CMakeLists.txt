@@ -11,7 +11,7 @@ add_library(rb_suite
   external_run.cpp
 )
 target_include_directories(rb_suite PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rb_suite PUBLIC rb_task rb_backends rb_render rb_algorithms rb_common
+target_link_libraries(rb_suite PUBLIC rb_task rb_backends rb_render rb_algorithms rb_calibrate rb_common
                                nlohmann_json::nlohmann_json)
 
 add_executable(retractbench

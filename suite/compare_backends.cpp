@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 
+#include "retractbench/calibrate/replay.h"
 #include "retractbench/common/error.h"
 #include "retractbench/suite/benchmark.h"
 #include "retractbench/task/exposure.h"
@@ -21,6 +23,18 @@ using Trajectory = std::vector<std::vector<Eigen::Vector3d>>;  // node positions
 struct Difference {
   double rms = 0, max = 0;
 };
+
+// Node positions `x` of lattice `from` at the flat-sheet points of lattice `to`: the same nodes
+// when the lattices match, else bilinear interpolation (a backend may use a coarser lattice, as
+// simbody does), so a difference always compares the same pieces of tissue.
+std::vector<Eigen::Vector3d> OnLattice(const FlapLattice& from, const std::vector<Eigen::Vector3d>& x,
+                                       const FlapLattice& to) {
+  if (from.nx == to.nx && from.ny == to.ny) return x;
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(to.size());
+  for (const Eigen::Vector3d& m : to.material) out.push_back(InterpolateLattice(from, x, m.head<2>()));
+  return out;
+}
 
 Difference Compare(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
   Difference d;
@@ -68,6 +82,7 @@ std::vector<BackendComparison> CompareBackends(const Scene& scene,
   std::vector<BackendComparison> out;
   std::vector<Trajectory> first_trajectories;
   std::vector<Eigen::Vector3d> first_rest;
+  std::optional<FlapLattice> first_lattice;  // positions are compared on the first backend's nodes
   for (const std::string& name : backends) {
     BackendComparison c;
     c.name = name;
@@ -81,8 +96,10 @@ std::vector<BackendComparison> CompareBackends(const Scene& scene,
     c.settle_s = bench.settle_s;
     RetractionTask task(scene, MakeBackend(name, scene, params));
     task.set_exposure_function(RasterExposure(renderer));
-    c.nodes = task.tissue().lattice().size();
-    const std::vector<Eigen::Vector3d> rest = task.tissue().rest_state().x;
+    const FlapLattice& lattice = task.tissue().lattice();
+    c.nodes = lattice.size();
+    if (out.empty()) first_lattice = lattice;
+    const std::vector<Eigen::Vector3d> rest = OnLattice(lattice, task.tissue().rest_state().x, *first_lattice);
     if (out.empty()) first_rest = rest;
     const Difference r = Compare(rest, first_rest);
     c.rest_rms_vs_first = r.rms;
@@ -93,7 +110,7 @@ std::vector<BackendComparison> CompareBackends(const Scene& scene,
       Trajectory trajectory;
       BackendCase bc;
       bc.episode = RunEpisode(task, *policy, cases[k].second, 0, [&](const RetractionTask& t) {
-        trajectory.push_back(t.tissue().positions());
+        trajectory.push_back(OnLattice(lattice, t.tissue().positions(), *first_lattice));
       });
       if (out.empty()) {
         first_trajectories.push_back(std::move(trajectory));

@@ -1,8 +1,8 @@
 #pragma once
 // One fixed protocol on every backend with its current parameters, side by side: the rest
-// shape, the expert's retraction from five fixed starts and the attachment retraction. Nodes are
-// mapped across backends by their lattice index (every backend uses the same lattice, i.e. the
-// same rest positions in the flat sheet), so shapes compare node by node.
+// shape, the expert's retraction from five fixed starts and the attachment retraction. Shapes are
+// compared on the first backend's nodes: node by node where a backend uses the same lattice,
+// else at the same flat-sheet points by bilinear interpolation of its own lattice.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
