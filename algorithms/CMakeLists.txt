@@ -7,6 +7,7 @@ add_library(rb_algorithms
   gail.cpp
   ppo.cpp
   policy.cpp
+  value_heads.cpp
   checkpoint.cpp
   options.cpp
   demonstrations.cpp

@@ -64,6 +64,20 @@ bool Nested(std::string* why, const std::string& section, bool ok, const std::st
   return ok;
 }
 
+bool KeepAtValid(std::string* why, const std::vector<std::int64_t>& steps) {
+  if (!That(why, steps.size() <= 100, "keep_checkpoints_at", "at most 100 steps, got " + std::to_string(steps.size()))) {
+    return false;
+  }
+  for (size_t i = 0; i < steps.size(); ++i) {
+    if (!InRange<std::int64_t>(why, "keep_checkpoints_at", steps[i], 1, static_cast<std::int64_t>(kMaxSteps)) ||
+        !That(why, i == 0 || steps[i] > steps[i - 1], "keep_checkpoints_at",
+              "ascending steps, got " + std::to_string(steps[i]) + " after " + std::to_string(i ? steps[i - 1] : 0))) {
+      return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 bool ExtrinsicOptions::IsValid(std::string* why) const {
@@ -116,6 +130,7 @@ bool TrainOptions::IsValid(std::string* why) const {
          InRange(why, "value_loss_coef", value_loss_coef, 0.0, kMaxCoefficient) &&
          InRange<std::int64_t>(why, "checkpoint_interval", checkpoint_interval, 1, max_steps_) &&
          InRange(why, "keep_checkpoints", keep_checkpoints, 1, 1000) &&
+         KeepAtValid(why, keep_checkpoints_at) &&
          InRange<std::int64_t>(why, "abort_after_steps", abort_after_steps, 0, max_steps_);
 }
 
@@ -223,6 +238,19 @@ TrainOptions ParseTrainOptions(const YamlMap& y, const TrainOptions& defaults, S
   o.value_loss_coef = y.Number("value_loss_coef", 0.0, kMaxCoefficient, o.value_loss_coef);
   o.checkpoint_interval = Steps(y, "checkpoint_interval", 1, o.checkpoint_interval);
   o.keep_checkpoints = y.Integer("keep_checkpoints", 1, 1000, o.keep_checkpoints);
+  if (y.Has("keep_checkpoints_at")) {
+    o.keep_checkpoints_at.clear();
+    for (double v : y.Numbers("keep_checkpoints_at")) {
+      if (!(v >= 1 && v <= kMaxSteps) || v != static_cast<double>(static_cast<std::int64_t>(v))) {
+        throw Error(y.Where("keep_checkpoints_at") + ": expected whole steps in [1, 1e12], got " + std::to_string(v));
+      }
+      if (!o.keep_checkpoints_at.empty() && v <= static_cast<double>(o.keep_checkpoints_at.back())) {
+        throw Error(y.Where("keep_checkpoints_at") + ": expected ascending steps");
+      }
+      o.keep_checkpoints_at.push_back(static_cast<std::int64_t>(v));
+    }
+    if (o.keep_checkpoints_at.size() > 100) throw Error(y.Where("keep_checkpoints_at") + ": expected at most 100 steps");
+  }
   if (y.Has("seed")) o.seed = static_cast<std::uint64_t>(Steps(y, "seed", 0, 0));
   y.RejectUnknownKeys();
   if (o.batch_size > o.buffer_size)
@@ -288,6 +316,12 @@ std::string TrainOptionsToYaml(const TrainOptions& o) {
     << "\nadam_epsilon: " << o.adam_epsilon << "\nvalue_loss_coef: " << o.value_loss_coef
     << "\ncheckpoint_interval: " << o.checkpoint_interval
     << "\nkeep_checkpoints: " << o.keep_checkpoints << "\nseed: " << o.seed << "\n";
+  // Written only when set, so every config.yaml without it stays as it was.
+  if (!o.keep_checkpoints_at.empty()) {
+    s << "keep_checkpoints_at: [";
+    for (size_t i = 0; i < o.keep_checkpoints_at.size(); ++i) s << (i ? ", " : "") << o.keep_checkpoints_at[i];
+    s << "]\n";
+  }
   return s.str();
 }
 

@@ -65,8 +65,11 @@ struct LoopState {
   std::uint64_t episodes_csv_size = 0, updates_csv_size = 0;
 };
 
+// The step of a checkpoint file named step-<12 digits>.ckpt.
+std::int64_t CheckpointStep(const fs::path& p) { return std::stoll(p.stem().string().substr(5)); }
+
 void SaveCheckpoint(const fs::path& run_dir, const PpoTrainer& trainer, const LoopState& s,
-                    int keep) {
+                    int keep, const std::vector<std::int64_t>& keep_at) {
   CheckpointWriter w;
   trainer.Save(w);
   w.Tag("loop");
@@ -81,12 +84,23 @@ void SaveCheckpoint(const fs::path& run_dir, const PpoTrainer& trainer, const Lo
   char name[40];
   std::snprintf(name, sizeof name, "step-%012lld.ckpt", static_cast<long long>(s.env_steps));
   w.WriteTo(dir / name);
-  // Keep the newest `keep`.
+  // Keep the newest `keep`, and for each step of `keep_at` the first checkpoint at or after it.
   std::vector<fs::path> all;
   for (const auto& e : fs::directory_iterator(dir))
     if (e.path().extension() == ".ckpt") all.push_back(e.path());
   std::sort(all.begin(), all.end());
-  for (size_t i = 0; i + keep < all.size(); ++i) fs::remove(all[i]);
+  std::vector<bool> kept(all.size(), false);
+  for (std::int64_t at : keep_at) {
+    for (size_t i = 0; i < all.size(); ++i) {
+      if (CheckpointStep(all[i]) >= at) {
+        kept[i] = true;
+        break;
+      }
+    }
+  }
+  for (size_t i = 0; i + keep < all.size(); ++i) {
+    if (!kept[i]) fs::remove(all[i]);
+  }
 }
 
 LoopState LoadCheckpoint(const fs::path& file, PpoTrainer& trainer, std::int64_t min_episodes_csv,
@@ -307,7 +321,7 @@ TrainResult Train(const TrainOptions& options, Environment& env, const Demonstra
         st.last_checkpoint = st.env_steps;
         st.episodes_csv_size = episodes_csv.size();
         st.updates_csv_size = updates_csv.size();
-        SaveCheckpoint(run_dir, trainer, st, options.keep_checkpoints);
+        SaveCheckpoint(run_dir, trainer, st, options.keep_checkpoints, options.keep_checkpoints_at);
         timing("checkpoint");
       }
       lap = Clock::now();
@@ -331,7 +345,7 @@ TrainResult Train(const TrainOptions& options, Environment& env, const Demonstra
   st.last_checkpoint = st.env_steps;
   st.episodes_csv_size = episodes_csv.size();
   st.updates_csv_size = updates_csv.size();
-  SaveCheckpoint(run_dir, trainer, st, options.keep_checkpoints);
+  SaveCheckpoint(run_dir, trainer, st, options.keep_checkpoints, options.keep_checkpoints_at);
   timing("end");
   return finish(true);
 }

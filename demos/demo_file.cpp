@@ -313,4 +313,37 @@ Demonstrations LoadDemonstrations(const std::filesystem::path& path, const Scene
   return out;
 }
 
+std::vector<GraspedStart> GraspedStartsOf(const DemoSet& demos) {
+  std::vector<GraspedStart> starts;
+  for (const RecordedEpisode& e : demos.episodes) {
+    size_t first = 0;
+    while (first < e.steps.size() && e.steps[first].state[11] == 0) ++first;
+    if (first == e.steps.size()) continue;
+    GraspedStart g;
+    g.tip = Tip(e.steps[first].state);  // the file's cm, whatever the policy's units
+    const size_t end = e.success() ? e.steps.size() - 1 : e.steps.size();
+    for (size_t i = first; i < end; ++i) g.path.push_back(e.steps[i].action);
+    starts.push_back(std::move(g));
+  }
+  return starts;
+}
+
+Demonstrations LoadDemonstrations(const std::filesystem::path& path, const Scene& scene, const NetworkIo& io) {
+  Demonstrations out = LoadDemonstrations(path, scene);
+  if (!io.split && !io.joint) return out;
+  out.observation_size = io.observation_size();
+  out.branch_sizes = io.branch_sizes();
+  for (DemoEpisode& e : out.episodes) {
+    for (std::vector<double>& o : e.observations) {
+      TaskState s;
+      std::copy(o.begin(), o.end(), s.begin());
+      o = io.Observation(s);
+    }
+    for (std::vector<int>& a : e.actions) {
+      a = io.Indices({BetaOfBranchIndex(a[0]), BetaOfBranchIndex(a[1]), BetaOfBranchIndex(a[2])});
+    }
+  }
+  return out;
+}
+
 }  // namespace rb

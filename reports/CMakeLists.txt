@@ -18,6 +18,7 @@ add_library(rb_reports
   panel_grid.cpp
   figures.cpp
   curve_figures.cpp
+  value_line_figure.cpp
   report.cpp
   report_tables.cpp
   variants_table.cpp

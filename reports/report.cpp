@@ -190,6 +190,17 @@ std::vector<Figure> PolicyFieldFigures(const Context& c, const FieldSlice& slice
   return figures;
 }
 
+// One value-line figure per run that has value_line.csv (`retractbench diagnose value-line`).
+std::vector<Figure> ValueLineFigures(const Context& c) {
+  std::vector<Figure> figures;
+  for (const RunRecord& r : c.runs) {
+    if (!r.value_line) continue;
+    figures.push_back(ValueLineFigure("value_line-" + r.name, "Critic and policy on the line to p_T, " + r.name,
+                                      *r.value_line));
+  }
+  return figures;
+}
+
 // Episode frames (Fig. 3): copies the montage of the first run (by name) of each algorithm
 // that has one; returns their HTML.
 std::string CopyFrames(const Context& c, const fs::path& figures) {
@@ -220,6 +231,7 @@ void CopyRunInputs(const Context& c, const fs::path& out_dir) {
     for (const auto& [backend, e] : r.evaluations) files.push_back("evaluation-" + backend + ".json");
     for (const auto& [backend, e] : r.validations) files.push_back("validation-" + backend + ".json");
     if (r.policy_field) files.push_back("policy_field.csv");
+    if (r.value_line) files.push_back("value_line.csv");
     if (fs::is_regular_file(r.dir / "timing.csv")) files.push_back("timing.csv");
     if (r.montage && framed.insert(r.algo).second) files.push_back(fs::path("frames") / "montage.png");
     for (const fs::path& f : files) {
@@ -277,6 +289,12 @@ ReportSummary WriteReport(const fs::path& runs_dir, const fs::path& out_dir,
     const std::string w = RenderFigure(f, figures, options.gnuplot);
     if (!w.empty()) summary.warnings.push_back(w);
   }
+  // Only runs with the diagnostic's file have these: every other report is as it was.
+  const std::vector<Figure> value_lines = ValueLineFigures(c);
+  for (const Figure& f : value_lines) {
+    const std::string w = RenderFigure(f, figures, options.gnuplot);
+    if (!w.empty()) summary.warnings.push_back(w);
+  }
 
   const Table efficiency = SampleEfficiencyTable(c, curves), ate = AteTable(c),
               transfer = TransferTable(c), speed = SpeedTable(c), suite_time = SuiteTimeTable(c),
@@ -320,6 +338,11 @@ ReportSummary WriteReport(const fs::path& runs_dir, const fs::path& out_dir,
     std::string pf;
     for (const Figure& f : fields) pf += FigureHtml(f, "figures/");
     sections.push_back({"Policy fields", pf + TableHtml(field_table, "tables/")});
+  }
+  if (!value_lines.empty()) {
+    std::string d = Paragraph("From value_line.csv in the run folders (retractbench diagnose value-line).");
+    for (const Figure& f : value_lines) d += FigureHtml(f, "figures/");
+    sections.push_back({"Diagnostics", d});
   }
   sections.push_back({"Episode frames", frames_html.empty()
                                             ? Paragraph("No run has frames/montage.png.")

@@ -325,6 +325,7 @@ RunRecord LoadRun(const fs::path& dir, const SceneOutline& outline) {
   }
   if (fs::is_regular_file(dir / "frames" / "montage.png")) run.montage = dir / "frames" / "montage.png";
   if (fs::is_regular_file(dir / "policy_field.csv")) run.policy_field = ReadPolicyField(dir / "policy_field.csv");
+  if (fs::is_regular_file(dir / "value_line.csv")) run.value_line = ReadValueLine(dir / "value_line.csv");
   if (fs::is_regular_file(dir / "timing.csv")) ReadTiming(dir / "timing.csv", &run);
   return run;
 }

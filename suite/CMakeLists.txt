@@ -28,6 +28,7 @@ add_executable(retractbench
   commands/report_command.cpp
   commands/calibrate_command.cpp
   commands/policy_field_command.cpp
+  commands/diagnose_command.cpp
   commands/output_checks.cpp
 )
 target_include_directories(retractbench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   rb::AddReportCommand(app);
   rb::AddCalibrateCommand(app);
   rb::AddPolicyFieldCommand(app);
+  rb::AddDiagnoseCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -41,8 +41,27 @@ SuiteTaskOptions ParseTaskOptions(const YamlMap& t) {
   }
   if (t.Has("step_mm")) o.step = t.Number("step_mm", 0.01, 10) * 1e-3;
   if (t.Has("slip_strain")) o.slip_strain = t.Number("slip_strain", 0.01, 50);
+  if (t.Has("success_mm")) o.success_distance = t.Number("success_mm", 0.1, 50) * 1e-3;
+  if (t.Has("observation_split")) o.observation_split = t.Boolean("observation_split", false);
+  if (t.Has("action_branches")) {
+    const std::string b = t.String("action_branches");
+    if (b != "axes" && b != "joint") {
+      throw Error(t.Where("action_branches") + ": expected axes or joint, got '" + ShownText(b) + "'");
+    }
+    o.joint_actions = b == "joint";
+  }
+  if (t.Has("grasped_start_share")) {
+    o.grasped_start_share = t.Number("grasped_start_share", 0, 1);
+    if (!(*o.grasped_start_share > 0)) {
+      throw Error(t.Where("grasped_start_share") + ": expected a share in (0, 1], got 0 (leave the key out instead)");
+    }
+  }
   t.RejectUnknownKeys();
-  if (o.empty()) throw Error(t.Where("observation_units") + ": expected at least one of observation_units, step_mm, slip_strain");
+  if (o.empty()) {
+    throw Error(t.Where("observation_units") +
+                ": expected at least one of observation_units, step_mm, slip_strain, success_mm, "
+                "observation_split, action_branches, grasped_start_share");
+  }
   return o;
 }
 
@@ -86,20 +105,24 @@ void ParseVariants(const YamlMap& vars, SuiteConfig* s) {
       }
       changes.push_back("overrides " + Flow(overrides->node()));
     }
+    // Task options first: grasped starts make a ppo variant read demonstrations.
+    std::string task_change;
+    if (auto task = v.OptionalMap("task")) {
+      alg.task = ParseTaskOptions(*task);
+      task_change = "task " + Flow(task->node());
+    }
     if (v.Has("demos")) {
       alg.demos_path = DataRelative(v.String("demos"));
       if (!std::filesystem::is_regular_file(alg.demos_path)) {
         throw Error(v.Where("demos") + ": no such file: " + alg.demos_path.string());
       }
-      if (!alg.options.gail.enabled && !alg.options.behavioral_cloning.enabled) {
-        throw Error(v.Where("demos") + ": the variant's algorithm uses no demonstrations (no gail signal or behavioral_cloning)");
+      if (!alg.uses_demos()) {
+        throw Error(v.Where("demos") + ": the variant's algorithm uses no demonstrations (no gail signal, "
+                    "behavioral_cloning or task.grasped_start_share)");
       }
       changes.push_back("demos " + v.String("demos"));
     }
-    if (auto task = v.OptionalMap("task")) {
-      alg.task = ParseTaskOptions(*task);
-      changes.push_back("task " + Flow(task->node()));
-    }
+    if (!task_change.empty()) changes.push_back(task_change);
     v.RejectUnknownKeys();
     if (changes.empty()) {
       throw Error(vars.Where(name) + ": the variant changes nothing (expected overrides, demos or task)");
@@ -111,12 +134,19 @@ void ParseVariants(const YamlMap& vars, SuiteConfig* s) {
 
 }  // namespace
 
+bool SuiteAlgorithm::uses_demos() const {
+  return options.gail.enabled || options.behavioral_cloning.enabled || task.grasped_start_share.has_value();
+}
+
 bool SuiteTaskOptions::IsValid(std::string* why) const {
   const double scale = observation_scale.value_or(1);
   return valid::That(why, scale == 1 || scale == 100 || scale == 1000, "observation_units",
                      "1, 100 or 1000 units per m (m, cm, mm), got " + valid::Shown(scale)) &&
          valid::InRange(why, "step_mm", step.value_or(1e-3) * 1e3, 0.01, 10.0) &&
-         valid::InRange(why, "slip_strain", slip_strain.value_or(1.0), 0.01, 50.0);
+         valid::InRange(why, "slip_strain", slip_strain.value_or(1.0), 0.01, 50.0) &&
+         valid::InRange(why, "success_mm", success_distance.value_or(2e-3) * 1e3, 0.1, 50.0) &&
+         valid::That(why, grasped_start_share.value_or(1) > 0 && grasped_start_share.value_or(1) <= 1,
+                     "grasped_start_share", "a share in (0, 1], got " + valid::Shown(grasped_start_share.value_or(1)));
 }
 
 bool SuiteEvaluation::IsValid(std::string* why) const {
@@ -180,6 +210,7 @@ void SuiteTaskOptions::ApplyTo(Scene* scene) const {
   if (observation_scale) scene->task.observation_scale = *observation_scale;
   if (step) scene->task.step = *step;
   if (slip_strain) scene->task.slip_strain = *slip_strain;
+  if (success_distance) scene->task.success_distance = *success_distance;
 }
 
 std::filesystem::path SuitePath(const std::string& preset_or_file) {

@@ -3,10 +3,13 @@
 add_library(rb_task
   retraction_task.cpp
   retraction_environment.cpp
+  network_io.cpp
   policies.cpp
   episode.cpp
   evaluation.cpp
   policy_field.cpp
+  value_line.cpp
+  pulling.cpp
   frames.cpp
   external_policy.cpp
 )

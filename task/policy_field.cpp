@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "retractbench/common/error.h"
+#include "retractbench/task/network_io.h"
 #include "retractbench/task/retraction_environment.h"
 #include "retractbench/task/retraction_task.h"
 #include "retractbench/common/validate.h"
@@ -22,11 +23,11 @@ bool PolicyFieldOptions::IsValid(std::string* why) const {
 
 std::vector<PolicyFieldPoint> ComputePolicyField(const Policy& policy, const Scene& scene,
                                                  const PolicyFieldOptions& o) {
-  if (policy.observation_size() != static_cast<int>(TaskState().size()) ||
-      policy.branch_sizes() != std::vector<int>{3, 3, 3}) {
-    throw Error("policy field: expected a retraction policy (12 observations, 3 branches of 3 "
-                "actions), got " + std::to_string(policy.observation_size()) + " observations and " +
-                std::to_string(policy.branch_sizes().size()) + " branches");
+  NetworkIo io;
+  try {
+    io = NetworkIo::Of(policy);
+  } catch (const Error& e) {
+    throw Error(std::string("policy field: ") + e.what());
   }
   CheckValid(o, "policy field");
   const int nx = static_cast<int>(std::floor((o.x_max - o.x_min) / o.spacing + 1e-9)) + 1;
@@ -41,15 +42,12 @@ std::vector<PolicyFieldPoint> ComputePolicyField(const Policy& policy, const Sce
         p.tip = {o.x_min + ix * o.spacing, o.y, o.z_min + iz * o.spacing};
         if (scene.kidney.Level(p.tip) < 1.0 || scene.tumour.Contains(p.tip)) continue;
         p.grasped = grasped;
-        const TaskState s = TaskStateAt(scene, p.tip, grasped);
-        const std::vector<double> probs = policy.Probabilities({s.begin(), s.end()});
+        const std::vector<double> joint = policy.Probabilities(io.Observation(TaskStateAt(scene, p.tip, grasped)));
+        const std::array<double, 9> probs = io.AxisProbabilities(joint);
         for (int b = 0; b < 3; ++b) {
-          for (int i = 0; i < 3; ++i) {
-            const double pr = probs[3 * b + i];
-            p.expected_move[b] += pr * BetaOfBranchIndex(i) * step;
-            if (pr > 0) p.entropy -= pr * std::log(pr);
-          }
+          for (int i = 0; i < 3; ++i) p.expected_move[b] += probs[3 * b + i] * BetaOfBranchIndex(i) * step;
         }
+        p.entropy = io.Entropy(joint);
         const Eigen::Vector3d goal = (grasped ? scene.target : scene.tumour.centre) - p.tip;
         const double norm = p.expected_move.norm() * goal.norm();
         // Below 1% of a step the direction is noise: call it standing still.

@@ -33,7 +33,27 @@ std::unique_ptr<RetractionEnvironment> MakeRetractionEnvironment(const Scene& sc
       std::make_unique<RetractionTask>(scene, MakeBackend(backend, scene, parameters)));
 }
 
+void RetractionEnvironment::set_grasped_starts(double share, std::vector<GraspedStart> starts) {
+  if (!(share >= 0 && share <= 1)) throw Error("grasped_start_share: expected a number in [0, 1]");
+  if (share > 0 && starts.empty()) throw Error("grasped_start_share: no grasped starts (no demonstration grasps)");
+  for (size_t i = 0; i < starts.size(); ++i) {
+    try {
+      task_->ResetGrasped(starts[i].tip, {});
+    } catch (const Error& e) {
+      throw Error("grasped start " + std::to_string(i) + ": " + e.what());
+    }
+  }
+  grasped_share_ = share;
+  grasped_starts_ = std::move(starts);
+}
+
 std::vector<double> RetractionEnvironment::Reset(Rng& rng) {
+  if (grasped_share_ > 0 && rng.Chance(grasped_share_)) {
+    const GraspedStart& g = grasped_starts_[rng.UniformInt(grasped_starts_.size())];
+    const std::uint64_t k = rng.UniformInt(g.path.size() + 1);
+    const std::vector<TaskAction> path(g.path.begin(), g.path.begin() + static_cast<std::ptrdiff_t>(k));
+    return io_.Observation(task_->ResetGrasped(g.tip, path));
+  }
   const Box& box = task_->scene().training_starts;
   Eigen::Vector3d start;
   // Rejection keeps starts out of kidney and tumour (the shipped box never meets them).
@@ -42,16 +62,13 @@ std::vector<double> RetractionEnvironment::Reset(Rng& rng) {
     if (task_->Allowed(start)) break;
     if (tries > 1000) throw Error("training_starts: no allowed start found in the box");
   }
-  const TaskState s = task_->Reset(start);
-  return {s.begin(), s.end()};
+  return io_.Observation(task_->Reset(start));
 }
 
 StepResult RetractionEnvironment::Step(const std::vector<int>& actions) {
-  if (actions.size() != 3) throw Error("retraction environment: expected 3 branch actions");
-  const TaskStep t = task_->Step({BetaOfBranchIndex(actions[0]), BetaOfBranchIndex(actions[1]),
-                                  BetaOfBranchIndex(actions[2])});
+  const TaskStep t = task_->Step(io_.Action(actions));
   StepResult r;
-  r.observation.assign(t.state.begin(), t.state.end());
+  r.observation = io_.Observation(t.state);
   r.reward = t.reward;
   r.terminal = t.terminal;
   r.truncated = t.truncated;
@@ -59,9 +76,7 @@ StepResult RetractionEnvironment::Step(const std::vector<int>& actions) {
 }
 
 TaskAction NetworkPolicy::Act(const RetractionTask& task) {
-  const TaskState s = task.State();
-  const std::vector<int> a = policy_.Act({s.begin(), s.end()}, rng_, greedy_);
-  return {BetaOfBranchIndex(a[0]), BetaOfBranchIndex(a[1]), BetaOfBranchIndex(a[2])};
+  return io_.Action(policy_.Act(io_.Observation(task.State()), rng_, greedy_));
 }
 
 Demonstrations RecordTaskDemonstrations(RetractionEnvironment& env, TaskPolicy& policy,
@@ -75,8 +90,7 @@ Demonstrations RecordTaskDemonstrations(RetractionEnvironment& env, TaskPolicy& 
     policy.Reset(env.task(), rng.Next());
     for (;;) {
       const TaskAction a = policy.Act(env.task());
-      const std::vector<int> idx = {BranchIndexOfBeta(a[0]), BranchIndexOfBeta(a[1]),
-                                    BranchIndexOfBeta(a[2])};
+      const std::vector<int> idx = env.network_io().Indices(a);
       const StepResult r = env.Step(idx);
       ep.Append(obs, idx, r);
       obs = r.observation;

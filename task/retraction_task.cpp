@@ -53,6 +53,36 @@ TaskState RetractionTask::Reset(const Eigen::Vector3d& start) {
   return State();
 }
 
+Eigen::Vector3d RetractionTask::MovedTip(const TaskAction& action) const {
+  // Move axis by axis; a component that would leave the workspace is clamped, one that would
+  // enter kidney or tumour is dropped.
+  Eigen::Vector3d tip = tip_;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (action[axis] == 0) continue;
+    Eigen::Vector3d next = tip;
+    next[axis] += action[axis] * scene_.task.step;
+    next = scene_.workspace.Clamp(next);
+    if (Allowed(next)) tip = next;
+  }
+  return tip;
+}
+
+TaskState RetractionTask::ResetGrasped(const Eigen::Vector3d& grasp_tip, const std::vector<TaskAction>& path) {
+  Reset(grasp_tip);
+  TryGrasp();
+  if (!grasped_) {
+    throw Error("grasped start " + Mm(grasp_tip) + ": the gripper does not close there (the fat's upper " +
+                "surface is farther than grasp_distance on this backend)");
+  }
+  for (const TaskAction& a : path) {
+    // Stop short of a success (a variant's wider success radius would otherwise end the replay).
+    if (!grasped_ || (MovedTip(a) - scene_.target).norm() <= scene_.task.success_distance) break;
+    Step(a);
+  }
+  steps_ = 0;
+  return State();
+}
+
 TaskState TaskStateAt(const Scene& scene, const Eigen::Vector3d& tip, bool grasped) {
   const Eigen::Vector3d& q = scene.tumour.centre;
   const Eigen::Vector3d& pT = scene.target;
@@ -126,15 +156,7 @@ TaskStep RetractionTask::Step(const TaskAction& action) {
   for (int a : action) {
     if (a < -1 || a > 1) throw Error("retraction task: action components must be -1, 0 or +1");
   }
-  // Move axis by axis; a component that would leave the workspace is clamped, one that would
-  // enter kidney or tumour is dropped.
-  for (int axis = 0; axis < 3; ++axis) {
-    if (action[axis] == 0) continue;
-    Eigen::Vector3d next = tip_;
-    next[axis] += action[axis] * scene_.task.step;
-    next = scene_.workspace.Clamp(next);
-    if (Allowed(next)) tip_ = next;
-  }
+  tip_ = MovedTip(action);
   ++steps_;
 
   if (grasped_) {

@@ -23,6 +23,7 @@ void AddCompareBackendsCommand(CLI::App& app);
 void AddReportCommand(CLI::App& app);
 void AddCalibrateCommand(CLI::App& app);  // calibrate and phantom synthesize
 void AddPolicyFieldCommand(CLI::App& app);  // a trained policy's expected motion
+void AddDiagnoseCommand(CLI::App& app);     // diagnose value-line | pulling
 
 // --scene / --parameters values; empty means the shipped default.
 Scene SceneFromOption(const std::string& path);

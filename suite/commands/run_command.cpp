@@ -66,6 +66,13 @@ void AddRunCommand(CLI::App& app) {
         break;
       }
     }
+    // Grasped starts read their variant's demonstrations (the suite's or its own).
+    for (const SuiteAlgorithm& a : suite.algorithms) {
+      if (a.task.grasped_start_share && GraspedStartsOf(ReadDemoSet(a.demos_path, suite.LoadSuiteScene(a))).empty()) {
+        throw Error(a.demos_path.string() + ": variant '" + a.name + "': task.grasped_start_share needs "
+                    "demonstrations that grasp; no episode of the file does");
+      }
+    }
     const std::filesystem::path out = opt->out, runs = out / "runs";
     const DirLock lock(out);  // one `run` per output folder
     std::filesystem::create_directories(runs);

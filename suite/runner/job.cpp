@@ -26,6 +26,23 @@ bool JobDone(const std::filesystem::path& runs_dir, const SuiteJob& job) {
   return std::filesystem::exists(JobDir(runs_dir, job) / "done.json");
 }
 
+JobTraining MakeJobTraining(const SuiteConfig& suite, const SuiteJob& job) {
+  CheckValid(suite, suite.source.string());
+  const SuiteAlgorithm& algo = suite.Algorithm(job.algo);
+  JobTraining t;
+  t.scene = suite.LoadSuiteScene(algo);
+  t.options = algo.options;
+  t.options.seed = job.seed;
+  t.env = MakeRetractionEnvironment(t.scene, job.backend);
+  const NetworkIo io = algo.task.network_io();
+  t.env->set_network_io(io);
+  if (UsesDemonstrations(t.options)) t.demos = LoadDemonstrations(algo.demos_path, t.scene, io);
+  if (algo.task.grasped_start_share) {
+    t.env->set_grasped_starts(*algo.task.grasped_start_share, GraspedStartsOf(ReadDemoSet(algo.demos_path, t.scene)));
+  }
+  return t;
+}
+
 JobOutcome RunJob(const SuiteConfig& suite, const SuiteJob& job,
                   const std::filesystem::path& runs_dir) {
   CheckValid(suite, suite.source.string());
@@ -37,13 +54,12 @@ JobOutcome RunJob(const SuiteConfig& suite, const SuiteJob& job,
   const auto t0 = std::chrono::steady_clock::now();
   const std::filesystem::path dir = JobDir(runs_dir, job);
   const SuiteAlgorithm& algo = suite.Algorithm(job.algo);
-  const Scene scene = suite.LoadSuiteScene(algo);
-  TrainOptions options = algo.options;
-  options.seed = job.seed;
-
-  const auto env = MakeRetractionEnvironment(scene, job.backend);
-  std::optional<Demonstrations> demos;
-  if (UsesDemonstrations(options)) demos = LoadDemonstrations(algo.demos_path, scene);
+  JobTraining training = MakeJobTraining(suite, job);
+  const Scene& scene = training.scene;
+  const TrainOptions& options = training.options;
+  RetractionEnvironment* env = training.env.get();
+  const NetworkIo io = env->network_io();
+  std::optional<Demonstrations>& demos = training.demos;
   TrainRunOptions run;
   run.run_dir = dir;
   run.keep_existing_manifest = true;  // the manifest keeps its first start time across resumes
@@ -55,13 +71,17 @@ JobOutcome RunJob(const SuiteConfig& suite, const SuiteJob& job,
     manifest["suite"] = suite.name;
     manifest["suite_file"] = suite.source.string();
     manifest["hyperparameters_file"] = algo.hyperparameters.string();
-    manifest["demos"] = options.gail.enabled ? algo.demos_path.string() : "";
+    manifest["demos"] = options.gail.enabled || algo.task.grasped_start_share ? algo.demos_path.string() : "";
     // Only a variant's manifest has these keys, so a baseline's is as it always was.
     if (algo.is_variant()) {
       manifest["variant"] = algo.name;
       manifest["variant_changes"] = algo.changes;
     }
-    if (!algo.task.empty()) manifest["task_options"] = TaskOptionsJson(scene);
+    if (!algo.task.empty()) {
+      manifest["task_options"] = TaskOptionsJson(scene, io);
+      // Training only: evaluation starts where the suite says.
+      if (algo.task.grasped_start_share) manifest["task_options"]["grasped_start_share"] = *algo.task.grasped_start_share;
+    }
     // The episode cap (the suite's episode_steps or the scene's), so a report of copied run
     // folders normalises returns and tells successes from truncations without being told.
     manifest["max_episode_steps"] = scene.task.max_steps;

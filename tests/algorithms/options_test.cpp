@@ -71,6 +71,9 @@ TEST(OptionsIsValid, TheTrainerRefusesABadFieldBuiltInCodeNamingIt) {
       {"value_loss_coef", [](TrainOptions& o) { o.value_loss_coef = -0.5; }},
       {"checkpoint_interval", [](TrainOptions& o) { o.checkpoint_interval = 0; }},
       {"keep_checkpoints", [](TrainOptions& o) { o.keep_checkpoints = 0; }},
+      {"keep_checkpoints_at", [](TrainOptions& o) { o.keep_checkpoints_at = {0}; }},
+      {"keep_checkpoints_at", [](TrainOptions& o) { o.keep_checkpoints_at = {2000, 1000}; }},
+      {"keep_checkpoints_at", [](TrainOptions& o) { o.keep_checkpoints_at = std::vector<std::int64_t>(101, 1); }},
       {"abort_after_steps", [](TrainOptions& o) { o.abort_after_steps = -1; }},
   };
   for (const BadTrainOption& bad : table) {
@@ -115,6 +118,16 @@ TEST(OptionsIsValid, TheYamlPathKeepsItsFileAndLine) {
               {"hp.yaml:2", "lambd"}, "lambd");
   ExpectError([] { ParseTrainOptions(YamlMap::Parse("keep_checkpoints: 0\n", "hp.yaml")); },
               {"hp.yaml:1", "keep_checkpoints"}, "keep_checkpoints");
+  for (const char* bad : {"[0]", "[1.5]", "[2000, 1000]", "[5, 5]", "[-3]", "[1e13]", "3", "[a]"}) {
+    ExpectError([&] { ParseTrainOptions(YamlMap::Parse(std::string("beta: 0.1\nkeep_checkpoints_at: ") + bad + "\n", "hp.yaml")); },
+                {"hp.yaml:2", "keep_checkpoints_at"}, bad);
+  }
+  // Read back from config.yaml as written.
+  TrainOptions o;
+  o.keep_checkpoints_at = {250000, 1000000, 4000000};
+  EXPECT_EQ(ParseTrainOptions(YamlMap::Parse(TrainOptionsToYaml(o), "config.yaml")).keep_checkpoints_at,
+            o.keep_checkpoints_at);
+  EXPECT_EQ(TrainOptionsToYaml(TrainOptions()).find("keep_checkpoints_at"), std::string::npos);
 }
 
 TEST(OptionsIsValid, DemoPathIsWrittenAsAnEscapedScalarAndReadsBack) {

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -129,6 +130,35 @@ std::string Saved(const PpoTrainer& t) {
   CheckpointWriter w;
   t.Save(w);
   return w.Finish();
+}
+
+TEST(Train, KeepCheckpointsAtKeepsChosenStepsWithoutChangingTheNumbers) {
+  const fs::path a = Scratch("keep_a"), b = Scratch("keep_b");
+  CartPole env;
+  TrainOptions o = Quick(false);
+  o.keep_checkpoints = 1;
+  Train(o, env, nullptr, a);
+  o.keep_checkpoints_at = {1000, 2000};
+  Train(o, env, nullptr, b);
+  EXPECT_EQ(ReadFile(a / "episodes.csv"), ReadFile(b / "episodes.csv"));
+  EXPECT_EQ(ReadFile(a / "updates.csv"), ReadFile(b / "updates.csv"));
+  EXPECT_EQ(ReadFile(a / "config.yaml").find("keep_checkpoints_at"), std::string::npos);
+  EXPECT_NE(ReadFile(b / "config.yaml").find("keep_checkpoints_at: [1000, 2000]"), std::string::npos);
+  auto steps = [](const fs::path& run) {
+    std::vector<long long> v;
+    for (const auto& e : fs::directory_iterator(run / "checkpoints")) v.push_back(std::stoll(e.path().stem().string().substr(5)));
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  const std::vector<long long> plain = steps(a), kept = steps(b);
+  ASSERT_EQ(plain.size(), 1u);
+  EXPECT_EQ(plain.back(), 3000);
+  // The first checkpoint at or after each chosen step, and the newest.
+  ASSERT_EQ(kept.size(), 3u);
+  EXPECT_GE(kept[0], 1000);
+  EXPECT_LT(kept[0], 1000 + 500 + 500);  // an interval and at most an episode later
+  EXPECT_GE(kept[1], 2000);
+  EXPECT_EQ(kept[2], 3000);
 }
 
 TEST(Checkpoint, RoundTripRestoresEverything) {

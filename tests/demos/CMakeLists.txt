@@ -6,7 +6,7 @@ set_source_files_properties(${RB_DEMOS_PROTO_SRCS} PROPERTIES COMPILE_OPTIONS "-
 
 rb_add_test(demos_tests
   SOURCES demo_file_test.cpp expert_set_test.cpp psm_kinematics_test.cpp dvrk_import_test.cpp
-          mlagents_import_test.cpp options_test.cpp ${RB_DEMOS_PROTO_SRCS}
+          mlagents_import_test.cpp options_test.cpp grasped_starts_test.cpp ${RB_DEMOS_PROTO_SRCS}
   LIBS rb_demos protobuf::libprotobuf rb_test_expect)
 target_include_directories(demos_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 

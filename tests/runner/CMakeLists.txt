@@ -1,4 +1,4 @@
-rb_add_test(runner_tests SOURCES suite_config_test.cpp evaluation_seeds_test.cpp LIBS rb_runner)
+rb_add_test(runner_tests SOURCES suite_config_test.cpp evaluation_seeds_test.cpp defaults_reproduce_test.cpp LIBS rb_runner)
 
 # The Slurm executor on a real cluster (ci/slurm-up.sh starts one; .ci/run does): variants,
 # cancelled and resubmitted, match the local executor.

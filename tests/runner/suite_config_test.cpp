@@ -103,8 +103,9 @@ TEST(SuiteVariants, EachVariantIsItsBaselinePlusItsChanges) {
       "    algorithm: ppo\n"
       "    task: {observation_units: m, step_mm: 1.0, slip_strain: 8}\n"
       "  ppo-gamma-0_995: {algorithm: ppo, overrides: {gamma: 0.995, learning_rate_schedule: constant}}\n"
-      "  gail-demos-10: {algorithm: gail, demos: demos/expert-35-first10.csv}\n"));
-  ASSERT_EQ(s.algorithms.size(), 8u);
+      "  gail-demos-10: {algorithm: gail, demos: demos/expert-35-first10.csv}\n"
+      "  ppo-success-10mm: {algorithm: ppo, task: {success_mm: 10}}\n"));
+  ASSERT_EQ(s.algorithms.size(), 9u);
   const SuiteAlgorithm& base = s.Algorithm("gail");
   EXPECT_FALSE(base.is_variant());
   EXPECT_TRUE(base.changes.empty());
@@ -142,9 +143,59 @@ TEST(SuiteVariants, EachVariantIsItsBaselinePlusItsChanges) {
   const Scene plain = s.LoadSuiteScene(s.Algorithm("ppo"));
   EXPECT_DOUBLE_EQ(plain.task.observation_scale, 100.0);
   EXPECT_DOUBLE_EQ(plain.task.step, 0.5e-3);
+  EXPECT_DOUBLE_EQ(plain.task.success_distance, 2e-3);
+  EXPECT_DOUBLE_EQ(units.task.success_distance, 2e-3);
+  const Scene wide = s.LoadSuiteScene(s.Algorithm("ppo-success-10mm"));
+  EXPECT_DOUBLE_EQ(wide.task.success_distance, 10e-3);
+  EXPECT_DOUBLE_EQ(wide.task.step, 0.5e-3);
+  EXPECT_EQ(s.Algorithm("ppo-success-10mm").changes, "task {success_mm: 10}");
 
   EXPECT_EQ(s.Algorithm("gail-demos-10").demos_path.filename(), "expert-35-first10.csv");
   EXPECT_EQ(base.demos_path, s.demos_path);
+}
+
+TEST(SuiteVariants, MechanismOptionsReachTheVariantOnly) {
+  const SuiteConfig s = LoadText(WithVariants(
+      "  ppo-split: {algorithm: ppo, task: {observation_split: true}}\n"
+      "  ppo-joint: {algorithm: ppo, task: {action_branches: joint}}\n"
+      "  ppo-axes: {algorithm: ppo, task: {action_branches: axes, observation_split: false}}\n"
+      "  ppo-grasped: {algorithm: ppo, task: {grasped_start_share: 0.25}}\n"
+      "  ppo-grasped-near: {algorithm: ppo, demos: demos/expert-35-near.csv, task: {grasped_start_share: 1}}\n"
+      "  gail-joint: {algorithm: gail, task: {action_branches: joint, observation_split: true}}\n"
+      "  ppo-keep: {algorithm: ppo, overrides: {keep_checkpoints_at: [10000, 20000]}}\n"));
+  const NetworkIo plain = s.Algorithm("ppo").task.network_io();
+  EXPECT_FALSE(plain.split || plain.joint);
+  EXPECT_TRUE(s.Algorithm("ppo-split").task.network_io().split);
+  EXPECT_FALSE(s.Algorithm("ppo-split").task.network_io().joint);
+  EXPECT_TRUE(s.Algorithm("ppo-joint").task.network_io().joint);
+  EXPECT_FALSE(s.Algorithm("ppo-axes").task.network_io().joint);
+  EXPECT_FALSE(s.Algorithm("ppo-axes").task.empty());
+  EXPECT_TRUE(s.Algorithm("gail-joint").task.network_io().split);
+  EXPECT_DOUBLE_EQ(*s.Algorithm("ppo-grasped").task.grasped_start_share, 0.25);
+  EXPECT_TRUE(s.Algorithm("ppo-grasped").uses_demos());
+  EXPECT_FALSE(s.Algorithm("ppo").uses_demos());
+  EXPECT_EQ(s.Algorithm("ppo-grasped").demos_path, s.demos_path);
+  EXPECT_EQ(s.Algorithm("ppo-grasped-near").demos_path.filename(), "expert-35-near.csv");
+  EXPECT_EQ(s.Algorithm("ppo-grasped-near").changes, "demos demos/expert-35-near.csv; task {grasped_start_share: 1}");
+  EXPECT_EQ(s.Algorithm("ppo-keep").options.keep_checkpoints_at, (std::vector<std::int64_t>{10000, 20000}));
+  EXPECT_TRUE(s.Algorithm("ppo").options.keep_checkpoints_at.empty());
+  // None of them touches the scene's constants.
+  const Scene scene = s.LoadSuiteScene(s.Algorithm("gail-joint"));
+  EXPECT_DOUBLE_EQ(scene.task.success_distance, 2e-3);
+  EXPECT_DOUBLE_EQ(scene.task.observation_scale, 100);
+
+  // Built in code, the options are checked by IsValid.
+  SuiteTaskOptions t;
+  std::string why;
+  t.grasped_start_share = 0;
+  EXPECT_FALSE(t.IsValid(&why));
+  EXPECT_NE(why.find("grasped_start_share"), std::string::npos) << why;
+  t.grasped_start_share = 1.5;
+  EXPECT_FALSE(t.IsValid(&why));
+  t = SuiteTaskOptions();
+  t.success_distance = 0;
+  EXPECT_FALSE(t.IsValid(&why));
+  EXPECT_NE(why.find("success_mm"), std::string::npos) << why;
 }
 
 TEST(SuiteVariants, JobsKeepTheBaselinesIndicesAndNameFoldersByVariant) {
@@ -199,6 +250,24 @@ TEST(SuiteVariants, BadVariantsAreRefusedWithTheirKey) {
   EXPECT_NE(error("  gail-x: {algorithm: gail, task: {tip_speed: 2}}\n").find("unknown key"), std::string::npos);
   EXPECT_NE(error("  gail-x: {algorithm: gail, task: {}}\n").find("at least one of observation_units"),
             std::string::npos);
+  for (const auto& [task, key] : std::vector<std::pair<std::string, std::string>>{
+           {"{observation_split: 2}", "task.observation_split"},
+           {"{observation_split: yes please}", "task.observation_split"},
+           {"{action_branches: diagonal}", "expected axes or joint"},
+           {"{action_branches: 27}", "expected axes or joint"},
+           {"{grasped_start_share: 0}", "task.grasped_start_share"},
+           {"{grasped_start_share: 1.5}", "task.grasped_start_share"},
+           {"{grasped_start_share: -0.1}", "task.grasped_start_share"},
+           {"{grasped_start_share: .nan}", "task.grasped_start_share"}}) {
+    const std::string e = error("  ppo-x: {algorithm: ppo, task: " + task + "}\n");
+    EXPECT_NE(e.find(key), std::string::npos) << task << ": " << e;
+  }
+  EXPECT_NE(error("  ppo-x: {algorithm: ppo, overrides: {keep_checkpoints_at: [5, 1]}}\n").find("keep_checkpoints_at"),
+            std::string::npos);
+  for (const char* radius : {"0", "0.05", "51", "-10", "ten", ".nan"}) {
+    const std::string e = error(std::string("  ppo-x: {algorithm: ppo, task: {success_mm: ") + radius + "}}\n");
+    EXPECT_NE(e.find("task.success_mm"), std::string::npos) << radius << ": " << e;
+  }
   EXPECT_NE(error("  ppo-x: {algorithm: ppo, task: {slip_strain: 0.5}}\n").find("tear_strain"), std::string::npos);
   EXPECT_NE(error("  gail-x: {algorithm: gail, demos: demos/none.csv}\n").find("no such file"), std::string::npos);
   EXPECT_NE(error("  ppo-x: {algorithm: ppo, demos: demos/expert-35.csv}\n").find("uses no demonstrations"),

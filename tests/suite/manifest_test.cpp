@@ -7,6 +7,8 @@
 #include <memory>
 #include <regex>
 
+#include "retractbench/common/error.h"
+
 namespace rb {
 namespace {
 
@@ -43,6 +45,36 @@ TEST(Manifest, HasTheContractFields) {
   EXPECT_TRUE(std::regex_match(m["start_time"].get<std::string>(),
                                std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)")));
   EXPECT_TRUE(m["libraries"]["packages"].contains("libbullet-dev"));
+}
+
+TEST(Manifest, TaskOptionsRoundTripAndOldManifestsKeepTheirKeys) {
+  Scene trained = LoadScene(DefaultScenePath());
+  trained.task.step = 1e-3;
+  nlohmann::json m = {{"task_options", TaskOptionsJson(trained)}};
+  // The shipped 2 mm success radius is not written: a variant's manifest is as before the option.
+  EXPECT_EQ(m["task_options"].size(), 3u);
+  EXPECT_FALSE(m["task_options"].contains("success_mm"));
+  trained.task.success_distance = 10e-3;
+  m = {{"task_options", TaskOptionsJson(trained)}};
+  EXPECT_DOUBLE_EQ(m["task_options"]["success_mm"].get<double>(), 10.0);
+  Scene scene = LoadScene(DefaultScenePath());
+  ApplyManifestTaskOptions(m, "manifest.json", &scene);
+  EXPECT_DOUBLE_EQ(scene.task.step, 1e-3);
+  EXPECT_DOUBLE_EQ(scene.task.success_distance, 10e-3);
+  // An old manifest without success_mm keeps the scene's radius.
+  m["task_options"].erase("success_mm");
+  Scene old = LoadScene(DefaultScenePath());
+  ApplyManifestTaskOptions(m, "manifest.json", &old);
+  EXPECT_DOUBLE_EQ(old.task.success_distance, 2e-3);
+  for (const nlohmann::json& bad : {nlohmann::json(0.01), nlohmann::json(100), nlohmann::json("10")}) {
+    m["task_options"]["success_mm"] = bad;
+    try {
+      ApplyManifestTaskOptions(m, "manifest.json", &old);
+      ADD_FAILURE() << bad;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("task_options.success_mm"), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace rb {
 
@@ -86,6 +87,11 @@ struct TrainOptions {
   std::uint64_t seed = 0;                    // of the trainer's RNG (environment resets included)
   std::int64_t checkpoint_interval = 50000;  // [env steps]; taken at the next episode end
   int keep_checkpoints = 3;                  // newest checkpoints kept on disk, [1, 1000]
+  // Also kept, beside the newest: for each of these steps the first checkpoint taken at or after
+  // it (e.g. {250000, 1000000, 4000000} for diagnostics of the critic over training). Which files
+  // stay on disk only; the training numbers do not depend on it. Empty (the default): none.
+  // At most 100 steps, each in [1, 1e12], ascending.
+  std::vector<std::int64_t> keep_checkpoints_at;
   // Testing aid: stop abruptly (no final checkpoint, as if killed) after this many env steps
   // of the whole run. 0 = never.
   std::int64_t abort_after_steps = 0;

@@ -36,6 +36,8 @@ class Policy {
   int observation_size() const { return actor_.input_size(); }
   const std::vector<int>& branch_sizes() const { return dist_.branch_sizes(); }
   const Mlp& actor() const { return actor_; }
+  // The running observation normaliser the actor (and the critic) read through, if the run used one.
+  const std::optional<Normalizer>& normalizer() const { return normalizer_; }
 
  private:
   Eigen::MatrixXd Logits(const std::vector<double>& observation) const;

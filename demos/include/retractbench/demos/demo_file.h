@@ -12,6 +12,8 @@
 
 #include "retractbench/algorithms/demonstrations.h"
 #include "retractbench/backends/scene.h"
+#include "retractbench/task/network_io.h"
+#include "retractbench/task/retraction_environment.h"
 #include "retractbench/task/retraction_task.h"
 
 namespace rb {
@@ -72,5 +74,11 @@ Demonstrations ToDemonstrations(const DemoSet& demos);
 // ReadDemoSet then ToDemonstrations, with the state lengths converted from the file's cm to the
 // scene's observation units (scene.task.observation_scale).
 Demonstrations LoadDemonstrations(const std::filesystem::path& path, const Scene& scene);
+// Each episode's retraction path as a training start (RetractionEnvironment::set_grasped_starts):
+// the tip at its first step with the gripper closed and its actions from there, short of the
+// last step of a successful episode. Episodes that never grasp give none.
+std::vector<GraspedStart> GraspedStartsOf(const DemoSet& demos);
+// ... laid out for a network that reads and writes `io` (split observations, 27-way actions).
+Demonstrations LoadDemonstrations(const std::filesystem::path& path, const Scene& scene, const NetworkIo& io);
 
 }  // namespace rb

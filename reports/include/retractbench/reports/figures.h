@@ -9,6 +9,7 @@
 #include "retractbench/reports/gnuplot.h"
 #include "retractbench/reports/heatmaps.h"
 #include "retractbench/reports/learning_curves.h"
+#include "retractbench/reports/runs.h"
 
 namespace rb {
 
@@ -71,6 +72,11 @@ Figure PolicyFieldFigure(const std::string& name, const std::string& title,
 Figure GraspHeatmapFigure(const std::string& backend,
                           const std::map<std::string, std::vector<HeatmapCell>, AlgoOrder>& cells,
                           const SceneOutline& outline);
+
+// The value-line diagnostic of one run (value_line.csv): three panels against the distance to
+// p_T, one line per checkpoint: each signal's V, the policy's cosine to p_T, its entropy. Data:
+// NAME-<step>.csv per checkpoint.
+Figure ValueLineFigure(const std::string& name, const std::string& title, const ValueLineRecord& record);
 
 // The CSV of one heatmap panel (grid order), shared by the figure and the tests.
 std::string HeatmapCsv(const std::vector<HeatmapCell>& cells);

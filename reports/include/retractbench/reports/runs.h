@@ -85,6 +85,17 @@ struct PolicyFieldRecord {
 // or in [-1, 1]); throws rb::Error naming the file and line.
 PolicyFieldRecord ReadPolicyField(const std::filesystem::path& path);
 
+// value_line.csv (`retractbench diagnose value-line`), regrouped per checkpoint for the figure.
+struct ValueLineRecord {
+  std::vector<std::string> signals;  // the V_<signal> columns' signals, in order
+  // Per checkpoint step (ascending): CSV "to_target_mm,V_<signal>...,cos_to_target,entropy".
+  std::vector<std::pair<std::int64_t, std::string>> by_checkpoint;
+};
+// Checks the header (checkpoint_step,fraction,x_mm,y_mm,z_mm,to_target_mm first; V_<signal>,
+// entropy and cos_to_target among the rest) and every row (finite numbers, a whole checkpoint
+// step, cos empty or in [-1, 1]); throws rb::Error naming the file and line.
+ValueLineRecord ReadValueLine(const std::filesystem::path& path);
+
 struct RunRecord {
   std::string name;  // the folder's name, e.g. "bullet-ppo-seed1"
   std::filesystem::path dir;
@@ -105,6 +116,7 @@ struct RunRecord {
   std::map<std::string, EvaluationRecord> validations;  // validation-<backend>.json, if any
   std::optional<std::filesystem::path> montage;         // frames/montage.png if present
   std::optional<PolicyFieldRecord> policy_field;        // policy_field.csv if present
+  std::optional<ValueLineRecord> value_line;            // value_line.csv if present (a diagnostic)
   // From timing.csv if present: wall seconds and steps of training between each session's start
   // and its last checkpoint (or end), summed over sessions; no gaps between a kill and a resume.
   std::optional<double> active_seconds;

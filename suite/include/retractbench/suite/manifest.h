@@ -7,6 +7,7 @@
 
 #include "retractbench/backends/scene.h"
 #include "retractbench/common/cpu_time.h"  // UtcNow
+#include "retractbench/task/network_io.h"
 
 namespace rb {
 
@@ -29,8 +30,10 @@ nlohmann::json MachineDescription();
 nlohmann::json MakeManifest(const ManifestInputs& inputs);
 
 // The task options a suite variant may change, as its manifest's "task_options" records them:
-// {"observation_scale": state units per metre, "step_mm": ..., "slip_strain": ...}.
-nlohmann::json TaskOptionsJson(const Scene& scene);
+// {"observation_scale": state units per metre, "step_mm": ..., "slip_strain": ...}, and, only
+// when they differ from the shipped task, "success_mm", "observation_split": true and
+// "action_branches": "joint" (the network's layout is also read from its checkpoint's sizes).
+nlohmann::json TaskOptionsJson(const Scene& scene, const NetworkIo& io = {});
 // Applies a manifest's "task_options", if it has them, so that a policy trained with them runs
 // (eval, episode, policy-field) as it was trained; throws rb::Error naming `where` if malformed.
 void ApplyManifestTaskOptions(const nlohmann::json& manifest, const std::string& where, Scene* scene);

@@ -10,6 +10,7 @@
 
 #include "retractbench/algorithms/options.h"
 #include "retractbench/backends/scene.h"
+#include "retractbench/task/network_io.h"
 
 namespace rb {
 
@@ -18,7 +19,22 @@ struct SuiteTaskOptions {
   std::optional<double> observation_scale;  // observation_units: m | cm | mm (1, 100, 1000 per m)
   std::optional<double> step;               // step_mm: tip motion per action unit [m]
   std::optional<double> slip_strain;        // slip_strain: the grasp slips above this strain
-  bool empty() const { return !observation_scale && !step && !slip_strain; }
+  std::optional<double> success_distance;   // success_mm: success radius around p_T [m], 0.1-50 mm
+  // observation_split: true feeds the network [s (1 - g), s g] (24 values; network_io.h).
+  std::optional<bool> observation_split;
+  // action_branches: axes (three branches of 3, the default) | joint (one branch of 27).
+  std::optional<bool> joint_actions;
+  // grasped_start_share: the share (0, 1] of training episodes that start grasped on the
+  // demonstrations' retraction paths (a diagnostic; needs the suite's or the variant's demos).
+  std::optional<double> grasped_start_share;
+  bool empty() const {
+    return !observation_scale && !step && !slip_strain && !success_distance && !observation_split &&
+           !joint_actions && !grasped_start_share;
+  }
+  // The network's layout these options give (the shipped one when unset).
+  NetworkIo network_io() const { return {observation_split.value_or(false), joint_actions.value_or(false)}; }
+  // The scene's task constants these options set (observation_scale, step, slip_strain,
+  // success_distance); the network's input and action layout are the environment's.
   void ApplyTo(Scene* scene) const;
 
   bool IsValid(std::string* why) const;
@@ -32,6 +48,8 @@ struct SuiteAlgorithm {
   std::filesystem::path hyperparameters;   // the preset file the options came from
   TrainOptions options;                    // preset + overrides (+ a variant's) + steps
   std::filesystem::path demos_path;        // the suite's demonstrations, or the variant's own
+  // Whether the job reads demos_path: GAIL's or BC's expert data, or grasped starts.
+  bool uses_demos() const;
   SuiteTaskOptions task;                   // a variant's task options
   std::string changes;                     // a variant's changes in one line; empty for a baseline
   bool is_variant() const { return name != algorithm; }

@@ -34,7 +34,8 @@ struct PolicyFieldPoint {
 
 // The field at every grid point outside kidney and tumour, for grasped = false and true (grid
 // order: grasped, then z, then x). Throws rb::Error if the policy is not a retraction policy
-// (12 observations, three branches of three actions) or the options are out of range.
+// (NetworkIo::Of: 12 or 24 observations, three branches of 3 or one of 27 actions) or the
+// options are out of range.
 std::vector<PolicyFieldPoint> ComputePolicyField(const Policy& policy, const Scene& scene,
                                                  const PolicyFieldOptions& options = {});
 

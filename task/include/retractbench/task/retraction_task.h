@@ -17,6 +17,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "retractbench/backends/flap.h"
 #include "retractbench/backends/scene.h"
@@ -51,6 +52,11 @@ class RetractionTask {
   // Teleports the tip to `start` (m) and restores the tissue's rest state. `start` must lie in
   // the workspace and outside kidney and tumour.
   TaskState Reset(const Eigen::Vector3d& start);
+  // A start on a retraction path (a diagnostic, not the paper's protocol): Reset(grasp_tip), the
+  // gripper closed there (throws rb::Error if the fat is out of reach), then `path` stepped with
+  // the tissue (stopping early if the grasp slips, and before the step that would reach p_T),
+  // and the step count set back to 0 so the episode still has max_steps of its own.
+  TaskState ResetGrasped(const Eigen::Vector3d& grasp_tip, const std::vector<TaskAction>& path);
   TaskStep Step(const TaskAction& action);
 
   void set_exposure_function(ExposureFunction f) { exposure_ = std::move(f); }
@@ -79,6 +85,8 @@ class RetractionTask {
 
   // Is p an allowed tip position (inside the workspace, outside kidney and tumour)?
   bool Allowed(const Eigen::Vector3d& p) const;
+  // Where `action` would move the tip from where it is (Step's motion rule), m.
+  Eigen::Vector3d MovedTip(const TaskAction& action) const;
 
  private:
   void TryGrasp();

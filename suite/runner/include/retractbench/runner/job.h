@@ -11,9 +11,12 @@
 // or from its first missing evaluation file, and ends with the same files as an uninterrupted
 // run.
 #include <filesystem>
+#include <memory>
+#include <optional>
 #include <string>
 
 #include "retractbench/suite/suite_config.h"
+#include "retractbench/task/retraction_environment.h"
 
 namespace rb {
 
@@ -22,6 +25,17 @@ struct JobOutcome {
   double final_mean_return = 0;
   double seconds = 0;
 };
+
+// What a job trains on: its options (seeded), its scene, its environment (the variant's network
+// layout and grasped starts applied) and its demonstrations (when the options use them). RunJob
+// trains exactly this; tests train it for a few episodes against committed run folders.
+struct JobTraining {
+  TrainOptions options;
+  Scene scene;
+  std::unique_ptr<RetractionEnvironment> env;
+  std::optional<Demonstrations> demos;
+};
+JobTraining MakeJobTraining(const SuiteConfig& suite, const SuiteJob& job);
 
 std::filesystem::path JobDir(const std::filesystem::path& runs_dir, const SuiteJob& job);
 bool JobDone(const std::filesystem::path& runs_dir, const SuiteJob& job);
