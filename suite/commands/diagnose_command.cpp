@@ -9,6 +9,7 @@
 
 #include "commands/commands.h"
 #include "retractbench/algorithms/value_heads.h"
+#include "retractbench/backends/backend_names.h"
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
 #include "retractbench/common/json_file.h"
@@ -48,6 +49,10 @@ RunSetup LoadRunSetup(const fs::path& run, const std::string& scene_option) {
     throw Error(manifest_path.string() + ": key 'backend': expected a string");
   }
   s.backend = CheckName(m["backend"].get<std::string>(), manifest_path.string() + ": key 'backend'");
+  if (!IsBackendName(s.backend)) {
+    throw Error(manifest_path.string() + ": key 'backend': unknown backend '" + s.backend + "' (expected " +
+                BackendNamesText() + ")");
+  }
   s.scene = SceneFromOption(scene_option);
   ApplyManifestTaskOptions(m, manifest_path.string(), &s.scene);
   if (m.contains("max_episode_steps")) {

@@ -24,3 +24,9 @@ add_test(NAME run_folder_train_resume_and_eval_overwrite
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_folder_cli_test.sh $<TARGET_FILE:retractbench>
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(run_folder_train_resume_and_eval_overwrite PROPERTIES TIMEOUT 300)
+
+# diagnose value-line / pulling on a tiny job: files, the report's figure, hostile inputs.
+add_test(NAME diagnose_value_line_and_pulling
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/diagnose_cli_test.sh $<TARGET_FILE:retractbench>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(diagnose_value_line_and_pulling PROPERTIES TIMEOUT 300)
