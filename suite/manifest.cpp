@@ -87,9 +87,10 @@ nlohmann::json TaskOptionsJson(const Scene& scene, const NetworkIo& io) {
                       {"step_mm", scene.task.step * 1e3},
                       {"slip_strain", scene.task.slip_strain}};
   // Only a radius other than the shipped 2 mm is written, so the manifests of the variants
-  // before the option existed keep their three keys.
+  // before the option existed keep their three keys. Training's only: evaluation counts
+  // successes within the protocol's radius, so ApplyManifestTaskOptions leaves it.
   if (scene.task.success_distance != TaskConstants().success_distance) {
-    j["success_mm"] = scene.task.success_distance * 1e3;
+    j["training_success_mm"] = scene.task.success_distance * 1e3;
   }
   if (io.split) j["observation_split"] = true;
   if (io.joint) j["action_branches"] = "joint";
@@ -110,7 +111,8 @@ void ApplyManifestTaskOptions(const nlohmann::json& manifest, const std::string&
   scene->task.observation_scale = number("observation_scale", 1, 1000);
   scene->task.step = number("step_mm", 0.01, 10) * 1e-3;
   scene->task.slip_strain = number("slip_strain", 0.01, 50);
-  if (t.contains("success_mm")) scene->task.success_distance = number("success_mm", 0.1, 50) * 1e-3;
+  // Checked, not applied: the evaluation's radius is the protocol's (TaskOptionsJson).
+  if (t.contains("training_success_mm")) number("training_success_mm", 0.1, 50);
 }
 
 }  // namespace rb

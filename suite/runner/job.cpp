@@ -92,8 +92,12 @@ JobOutcome RunJob(const SuiteConfig& suite, const SuiteJob& job,
   nlohmann::json& manifest = trained.manifest;
   const auto manifest_path = dir / "manifest.json";
 
-  // Evaluation: one file per backend, so a killed job redoes only what is missing.
-  Renderer renderer(scene);
+  // Evaluation: one file per backend, so a killed job redoes only what is missing. It counts
+  // successes within the protocol's radius: a variant's success_mm shapes training only, so its
+  // ATE compares with its baseline's (docs/suite.md).
+  Scene eval_scene = scene;
+  eval_scene.task.success_distance = suite.LoadSuiteScene().task.success_distance;
+  Renderer renderer(eval_scene);
   // `grid_scene`'s evaluation_grid holds the starts; sampling seeds: EvaluationSeed(.., `grid`, r).
   auto evaluate = [&](const Scene& grid_scene, const std::string& backend, EvaluationGrid grid,
                       const std::filesystem::path& file) {
@@ -120,20 +124,20 @@ JobOutcome RunJob(const SuiteConfig& suite, const SuiteJob& job,
   // Validation first, on the training backend only: variants are chosen on it
   // (docs/experiments.md).
   if (suite.evaluation.validation) {
-    Scene validation = scene;
-    validation.evaluation_grid = *scene.validation_grid;
+    Scene validation = eval_scene;
+    validation.evaluation_grid = *eval_scene.validation_grid;
     evaluate(validation, job.backend, EvaluationGrid::kValidation,
              dir / ("validation-" + job.backend + ".json"));
   }
   const std::vector<std::string> on =
       suite.evaluation.all_backends ? suite.backends : std::vector<std::string>{job.backend};
   for (const std::string& backend : on) {
-    evaluate(scene, backend, EvaluationGrid::kTest, dir / ("evaluation-" + backend + ".json"));
+    evaluate(eval_scene, backend, EvaluationGrid::kTest, dir / ("evaluation-" + backend + ".json"));
   }
   // The paper's Fig. 3 for this policy, from the start the paper's figure suggests.
   if (!std::filesystem::exists(dir / "frames" / "montage.png")) {
     NetworkPolicy policy(Policy::Load(dir), suite.evaluation.greedy);
-    RetractionTask task(scene, MakeBackend(job.backend, scene));
+    RetractionTask task(eval_scene, MakeBackend(job.backend, eval_scene));
     task.set_exposure_function(RasterExposure(renderer));
     WriteEpisodeFrames(task, policy, {20e-3, 0, 50e-3}, EvaluationSeed(job.seed, EvaluationGrid::kFrames), renderer,
                        dir / "frames");
@@ -141,7 +145,7 @@ JobOutcome RunJob(const SuiteConfig& suite, const SuiteJob& job,
   // Where the policy moves the tip, gripper open and closed (docs/formats.md, `policy-field`):
   // the report draws it and counts how much of the slice heads for the reward's goal.
   if (!std::filesystem::exists(dir / "policy_field.csv")) {
-    WriteFileAtomic(dir / "policy_field.csv", PolicyFieldCsv(ComputePolicyField(Policy::Load(dir), scene)));
+    WriteFileAtomic(dir / "policy_field.csv", PolicyFieldCsv(ComputePolicyField(Policy::Load(dir), eval_scene)));
   }
   manifest["end_time"] = UtcNow();
   manifest["finished"] = true;

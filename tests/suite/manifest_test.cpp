@@ -53,26 +53,26 @@ TEST(Manifest, TaskOptionsRoundTripAndOldManifestsKeepTheirKeys) {
   nlohmann::json m = {{"task_options", TaskOptionsJson(trained)}};
   // The shipped 2 mm success radius is not written: a variant's manifest is as before the option.
   EXPECT_EQ(m["task_options"].size(), 3u);
-  EXPECT_FALSE(m["task_options"].contains("success_mm"));
+  EXPECT_FALSE(m["task_options"].contains("training_success_mm"));
   trained.task.success_distance = 10e-3;
-  m = {{"task_options", TaskOptionsJson(trained)}};
-  EXPECT_DOUBLE_EQ(m["task_options"]["success_mm"].get<double>(), 10.0);
+  NetworkIo io;
+  io.split = true;
+  m = {{"task_options", TaskOptionsJson(trained, io)}};
+  EXPECT_DOUBLE_EQ(m["task_options"]["training_success_mm"].get<double>(), 10.0);
+  EXPECT_EQ(m["task_options"]["observation_split"], true);
+  EXPECT_FALSE(m["task_options"].contains("action_branches"));
+  // Applied for evaluation: the units and step, not training's success radius.
   Scene scene = LoadScene(DefaultScenePath());
   ApplyManifestTaskOptions(m, "manifest.json", &scene);
   EXPECT_DOUBLE_EQ(scene.task.step, 1e-3);
-  EXPECT_DOUBLE_EQ(scene.task.success_distance, 10e-3);
-  // An old manifest without success_mm keeps the scene's radius.
-  m["task_options"].erase("success_mm");
-  Scene old = LoadScene(DefaultScenePath());
-  ApplyManifestTaskOptions(m, "manifest.json", &old);
-  EXPECT_DOUBLE_EQ(old.task.success_distance, 2e-3);
+  EXPECT_DOUBLE_EQ(scene.task.success_distance, 2e-3);
   for (const nlohmann::json& bad : {nlohmann::json(0.01), nlohmann::json(100), nlohmann::json("10")}) {
-    m["task_options"]["success_mm"] = bad;
+    m["task_options"]["training_success_mm"] = bad;
     try {
-      ApplyManifestTaskOptions(m, "manifest.json", &old);
+      ApplyManifestTaskOptions(m, "manifest.json", &scene);
       ADD_FAILURE() << bad;
     } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find("task_options.success_mm"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("task_options.training_success_mm"), std::string::npos) << e.what();
     }
   }
 }

@@ -31,8 +31,9 @@ nlohmann::json MakeManifest(const ManifestInputs& inputs);
 
 // The task options a suite variant may change, as its manifest's "task_options" records them:
 // {"observation_scale": state units per metre, "step_mm": ..., "slip_strain": ...}, and, only
-// when they differ from the shipped task, "success_mm", "observation_split": true and
-// "action_branches": "joint" (the network's layout is also read from its checkpoint's sizes).
+// when they differ from the shipped task, "training_success_mm" (training's success radius;
+// evaluations keep the protocol's), "observation_split": true and "action_branches": "joint"
+// (the network's layout is also read from its checkpoint's sizes).
 nlohmann::json TaskOptionsJson(const Scene& scene, const NetworkIo& io = {});
 // Applies a manifest's "task_options", if it has them, so that a policy trained with them runs
 // (eval, episode, policy-field) as it was trained; throws rb::Error naming `where` if malformed.
