@@ -40,6 +40,13 @@ Eigen::VectorXd Discriminator::Probability(const Eigen::MatrixXd& input) const {
 }
 
 Eigen::VectorXd Discriminator::Reward(const Eigen::MatrixXd& input) const {
+  if (options_.reward == GailReward::kLogit) {
+    // log D - log(1 - D) is the sigmoid's argument: read it before the sigmoid, exact where D
+    // rounds to 0 or 1.
+    Mlp::Cache cache;
+    net_.Forward(input, cache);
+    return cache.z.back().row(0).transpose();
+  }
   return -(1.0 - Probability(input).array() + kEps).log();
 }
 
@@ -53,23 +60,35 @@ double Discriminator::Loss(const Eigen::MatrixXd& expert, const Eigen::MatrixXd&
   const Eigen::ArrayXd dp = net_.Forward(policy, cp).row(0).transpose().array();
   const double bce = -inv_b * ((de + kEps).log() + (1.0 - dp + kEps).log()).sum();
 
-  // Gradient penalty on the elementwise interpolation.
-  const Eigen::MatrixXd x_hat =
-      (alpha.array() * expert.array() + (1.0 - alpha.array()) * policy.array()).matrix();
-  net_.Forward(x_hat, ci);
+  // Gradient penalty on g = dD/dx: at the elementwise interpolation, or (R1) at the expert
+  // samples, whose forward pass is already in `ce`.
+  const bool r1 = options_.gradient_penalty_mode == GradientPenaltyMode::kR1;
+  if (!r1) {
+    const Eigen::MatrixXd x_hat =
+        (alpha.array() * expert.array() + (1.0 - alpha.array()) * policy.array()).matrix();
+    net_.Forward(x_hat, ci);
+  }
+  const Mlp::Cache& at = r1 ? ce : ci;
   Mlp::InputGradCache ig;
-  const Eigen::MatrixXd g = net_.InputGradient(ci, ig);
-  const Eigen::ArrayXd norm = (g.colwise().squaredNorm().array() + kEps).sqrt().transpose();
-  const double gp = inv_b * (norm - 1.0).square().sum();
+  const Eigen::MatrixXd g = net_.InputGradient(at, ig);
   const double w = options_.gradient_penalty;
+  double gp = 0;
+  Eigen::RowVectorXd coef;  // d GP / d g_j = coef_j g_j
+  if (options_.gradient_penalty_mode == GradientPenaltyMode::kOneCentred) {
+    const Eigen::ArrayXd norm = (g.colwise().squaredNorm().array() + kEps).sqrt().transpose();
+    gp = inv_b * (norm - 1.0).square().sum();
+    // d GP / d g_j = (2 / B) (n_j - 1) / n_j * g_j
+    if (grad != nullptr) coef = (w * 2.0 * inv_b * (norm - 1.0) / norm).matrix().transpose();
+  } else {
+    gp = inv_b * g.colwise().squaredNorm().sum();  // mean |g_j|^2
+    if (grad != nullptr) coef = Eigen::RowVectorXd::Constant(g.cols(), w * 2.0 * inv_b);
+  }
 
   if (grad != nullptr) {
     net_.Backward(ce, (-inv_b / (de + kEps)).matrix().transpose(), *grad);
     net_.Backward(cp, (inv_b / (1.0 - dp + kEps)).matrix().transpose(), *grad);
-    // d GP / d g_j = (2 / B) (n_j - 1) / n_j * g_j
-    const Eigen::RowVectorXd coef = (w * 2.0 * inv_b * (norm - 1.0) / norm).matrix().transpose();
     const Eigen::MatrixXd g_bar = g.array().rowwise() * coef.array();
-    net_.BackwardInputGradient(ci, ig, g_bar, *grad);
+    net_.BackwardInputGradient(at, ig, g_bar, *grad);
   }
   if (stats != nullptr) {
     stats->loss = bce + w * gp;

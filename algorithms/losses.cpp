@@ -150,6 +150,19 @@ void MultiCategorical::EntropyGrad(const double* logits, double scale, double* d
   }
 }
 
+double MultiCategorical::Kl(const double* p_logits, const double* q_logits) const {
+  double p[kMaxBranch], q[kMaxBranch];
+  double kl = 0;
+  for (size_t b = 0; b < sizes_.size(); ++b) {
+    const int n = sizes_[b], o = offsets_[b];
+    Softmax(p_logits + o, n, p);
+    Softmax(q_logits + o, n, q);
+    for (int i = 0; i < n; ++i)
+      if (p[i] > 0) kl += p[i] * (std::log(p[i]) - std::log(q[i]));
+  }
+  return kl;
+}
+
 double PolicyLoss(const MultiCategorical& dist, const Eigen::MatrixXd& logits,
                   const ActionMatrix& actions, const MaskMatrix& masks,
                   const Eigen::VectorXd& old_log_probs, const Eigen::VectorXd& advantages,
@@ -192,11 +205,13 @@ double PolicyLoss(const MultiCategorical& dist, const Eigen::MatrixXd& logits,
 }
 
 double ValueLoss(const Eigen::MatrixXd& values, const Eigen::MatrixXd& old_values,
-                 const Eigen::MatrixXd& returns, double epsilon, Eigen::MatrixXd& dvalues) {
+                 const Eigen::MatrixXd& returns, double epsilon, Eigen::MatrixXd& dvalues,
+                 std::vector<ValueHeadStats>* head_stats) {
   const Eigen::Index heads = values.rows(), batch = values.cols();
   dvalues.resize(heads, batch);
   const double scale = 1.0 / static_cast<double>(heads * batch);
   double loss = 0;
+  if (head_stats != nullptr) head_stats->assign(static_cast<size_t>(heads), ValueHeadStats{});
   for (Eigen::Index j = 0; j < batch; ++j) {
     for (Eigen::Index k = 0; k < heads; ++k) {
       const double v = values(k, j), v_old = old_values(k, j), g = returns(k, j);
@@ -204,6 +219,7 @@ double ValueLoss(const Eigen::MatrixXd& values, const Eigen::MatrixXd& old_value
       const double v_clip = v_old + std::clamp(dv, -epsilon, epsilon);
       const double a = (g - v) * (g - v), b = (g - v_clip) * (g - v_clip);
       // tf.maximum passes the gradient to its first argument on ties.
+      bool zeroed = false;
       if (a >= b) {
         loss += a;
         dvalues(k, j) = scale * 2.0 * (v - g);
@@ -211,9 +227,22 @@ double ValueLoss(const Eigen::MatrixXd& values, const Eigen::MatrixXd& old_value
         loss += b;
         const bool inside = dv >= -epsilon && dv <= epsilon;
         dvalues(k, j) = inside ? scale * 2.0 * (v_clip - g) : 0.0;
+        zeroed = !inside;
+      }
+      if (head_stats != nullptr) {
+        ValueHeadStats& h = (*head_stats)[static_cast<size_t>(k)];
+        h.loss += std::max(a, b);
+        h.squared_error += a;
+        h.zeroed += zeroed ? 1.0 : 0.0;
       }
     }
   }
+  if (head_stats != nullptr)
+    for (ValueHeadStats& h : *head_stats) {
+      h.loss /= static_cast<double>(batch);
+      h.squared_error /= static_cast<double>(batch);
+      h.zeroed /= static_cast<double>(batch);
+    }
   return loss * scale;
 }
 

@@ -66,6 +66,24 @@ bool Nested(std::string* why, const std::string& section, bool ok, const std::st
 
 }  // namespace
 
+std::string GradientPenaltyModeName(GradientPenaltyMode m) {
+  switch (m) {
+    case GradientPenaltyMode::kOneCentred: return "one-centred";
+    case GradientPenaltyMode::kZeroCentred: return "zero-centred";
+    case GradientPenaltyMode::kR1: return "r1";
+  }
+  return "?";
+}
+
+GradientPenaltyMode ParseGradientPenaltyMode(const std::string& name) {
+  if (name == "one-centred") return GradientPenaltyMode::kOneCentred;
+  if (name == "zero-centred") return GradientPenaltyMode::kZeroCentred;
+  if (name == "r1") return GradientPenaltyMode::kR1;
+  throw Error("gradient_penalty_mode: expected one of one-centred, zero-centred, r1, got '" + name + "'");
+}
+
+std::string GailRewardName(GailReward r) { return r == GailReward::kLogit ? "logit" : "mlagents"; }
+
 bool ExtrinsicOptions::IsValid(std::string* why) const {
   return InRange(why, "strength", strength, 0.0, kMaxStrength) &&
          InRange(why, "gamma", gamma, 0.0, 1.0);
@@ -186,6 +204,12 @@ TrainOptions ParseTrainOptions(const YamlMap& y, const TrainOptions& defaults, S
       o.gail.num_layers = g->Integer("num_layers", 0, kMaxLayers, o.gail.num_layers);
       CheckNetworkSize(*g, o.gail.hidden_units, o.gail.num_layers);
       o.gail.gradient_penalty = g->Number("gradient_penalty", 0.0, kMaxCoefficient, o.gail.gradient_penalty);
+      o.gail.gradient_penalty_mode = ParseGradientPenaltyMode(
+          Choice(*g, "gradient_penalty_mode", GradientPenaltyModeName(o.gail.gradient_penalty_mode),
+                 {"one-centred", "zero-centred", "r1"}));
+      o.gail.reward = Choice(*g, "reward", GailRewardName(o.gail.reward), {"mlagents", "logit"}) == "logit"
+                          ? GailReward::kLogit
+                          : GailReward::kMlAgents;
       o.gail.bootstrap_terminal = g->Boolean("bootstrap_terminal", o.gail.bootstrap_terminal);
       o.gail.gate_until_updated = g->Boolean("gate_until_updated", o.gail.gate_until_updated);
       g->RejectUnknownKeys();
@@ -276,6 +300,10 @@ std::string TrainOptionsToYaml(const TrainOptions& o) {
   // Written only when set, so the config.yaml of every run with ML-Agents' constant rate stays
   // as it was before the option existed.
   if (o.gail.enabled && o.gail.linear_schedule) s << "    learning_rate_schedule: linear\n";
+  if (o.gail.enabled && o.gail.gradient_penalty_mode != GradientPenaltyMode::kOneCentred)
+    s << "    gradient_penalty_mode: " << GradientPenaltyModeName(o.gail.gradient_penalty_mode) << "\n";
+  if (o.gail.enabled && o.gail.reward != GailReward::kMlAgents)
+    s << "    reward: " << GailRewardName(o.gail.reward) << "\n";
   if (o.behavioral_cloning.enabled) {
     const auto& b = o.behavioral_cloning;
     s << "behavioral_cloning:\n  strength: " << b.strength << "\n  steps: " << b.steps

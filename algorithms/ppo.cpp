@@ -230,6 +230,57 @@ std::vector<double> PpoTrainer::ProcessTrajectory(const Trajectory& tr) {
   return sums;
 }
 
+MatrixXd PpoTrainer::DiagnoseBefore(const MatrixXd& obs_n, const VectorXd& adv,
+                                    UpdateDiagnostics& d) const {
+  const int n = buffer_count_;
+  const int ns = static_cast<int>(signals_.size());
+  const double inv_n = 1.0 / n;
+  const VectorXd mixed = Eigen::Map<const VectorXd>(buf_adv_.data(), n);
+  d.adv_mean = mixed.mean();
+  d.adv_std = std::sqrt((mixed.array() - d.adv_mean).square().mean());
+  d.adv_positive = (mixed.array() > 0.0).cast<double>().mean();
+  // The surrogate's advantage is the mixed one times `scale` (plus a shift): the buffer
+  // normalisation's 1 / (std + 1e-10), or 1.
+  const double scale =
+      options_.advantage_normalization == AdvantageNormalization::kBuffer ? 1.0 / (d.adv_std + 1e-10) : 1.0;
+  const MatrixXd logits = actor_.Forward(obs_n);
+  VectorXd centred_logp(n);  // log pi_old(a|s) + H_old(s)
+  double entropy = 0;
+  for (int j = 0; j < n; ++j) {
+    const double h = dist_.Entropy(logits.col(j).data());
+    entropy += h;
+    centred_logp(j) = buf_logp_[j] + h;
+  }
+  d.entropy_before = entropy * inv_n;
+  d.entropy_drive = -(adv.array() * centred_logp.array()).mean();
+  const auto values = Eigen::Map<const MatrixXd>(buf_values_.data(), ns, n);
+  const auto returns = Eigen::Map<const MatrixXd>(buf_returns_.data(), ns, n);
+  d.signals.assign(ns, SignalDiagnostics{});
+  for (int k = 0; k < ns; ++k) {
+    SignalDiagnostics& s = d.signals[k];
+    const Eigen::ArrayXd a = (returns.row(k) - values.row(k)).transpose().array();  // G = A + V
+    s.adv_mean = a.mean();
+    s.adv_std = std::sqrt((a - s.adv_mean).square().mean());
+    s.adv_abs_mean = a.abs().mean();
+    s.return_mean = returns.row(k).mean();
+    s.value_mean = values.row(k).mean();
+    s.entropy_drive = -(a * (scale / ns) * centred_logp.array()).mean();
+  }
+  return logits;
+}
+
+void PpoTrainer::DiagnoseAfter(const MatrixXd& obs_n, const MatrixXd& logits_before,
+                               UpdateDiagnostics& d) const {
+  const MatrixXd logits = actor_.Forward(obs_n);
+  double entropy = 0, kl = 0;
+  for (Eigen::Index j = 0; j < logits.cols(); ++j) {
+    entropy += dist_.Entropy(logits.col(j).data());
+    kl += dist_.Kl(logits_before.col(j).data(), logits.col(j).data());
+  }
+  d.entropy_after = entropy / static_cast<double>(logits.cols());
+  d.kl_before_after = kl / static_cast<double>(logits.cols());
+}
+
 UpdateStats PpoTrainer::Update() {
   const int n = buffer_count_;
   const int nb = dist_.num_branches(), total = dist_.total();
@@ -252,6 +303,9 @@ UpdateStats PpoTrainer::Update() {
     NormalizeAdvantages(adv, 1e-10);
   const MatrixXd obs_n = Normalized(Eigen::Map<const MatrixXd>(buf_obs_.data(), obs_size_, n));
   const MatrixXd expert_n = discriminator_ ? Normalized(expert_obs_) : MatrixXd();
+  UpdateDiagnostics& dg = st.diagnostics;
+  const MatrixXd logits_before = DiagnoseBefore(obs_n, adv, dg);
+  std::vector<ValueHeadStats> heads;
 
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
@@ -284,7 +338,12 @@ UpdateStats PpoTrainer::Update() {
       PolicyLoss(dist_, logits, acts, masks, old_logp, mb_adv, st.epsilon, st.beta, dlogits, &ps);
       // Critic: value_loss_coef x mean over heads of the clipped value loss.
       const MatrixXd& values = critic_.Forward(x, critic_cache);
-      const double vl = ValueLoss(values, old_values, returns, st.epsilon, dvalues);
+      const double vl = ValueLoss(values, old_values, returns, st.epsilon, dvalues, &heads);
+      for (int k = 0; k < ns; ++k) {
+        dg.signals[k].value_squared_error += heads[k].squared_error;
+        dg.signals[k].value_loss += heads[k].loss;
+        dg.signals[k].value_clipped += heads[k].zeroed;
+      }
       g_actor.setZero();
       g_critic.setZero();
       actor_.Backward(actor_cache, dlogits, g_actor);
@@ -339,8 +398,14 @@ UpdateStats PpoTrainer::Update() {
     st.discriminator.accuracy_expert *= inv;
     st.discriminator.mean_d_policy *= inv;
     st.discriminator.mean_d_expert *= inv;
+    for (SignalDiagnostics& s : dg.signals) {
+      s.value_squared_error *= inv;
+      s.value_loss *= inv;
+      s.value_clipped *= inv;
+    }
   }
   if (options_.behavioral_cloning.enabled) UpdateBehavioralCloning(st);
+  DiagnoseAfter(obs_n, logits_before, dg);  // after BC too: the policy the next buffer acts with
 
   buffer_count_ = 0;
   buf_obs_.clear();

@@ -63,6 +63,8 @@ struct LoopState {
   std::int64_t env_steps = 0, episodes = 0, updates = 0, last_checkpoint = 0;
   std::deque<double> recent_returns;
   std::uint64_t episodes_csv_size = 0, updates_csv_size = 0;
+  // 0: the checkpoint predates diagnostics.csv (its trailing section), which then restarts.
+  std::uint64_t diagnostics_csv_size = 0;
 };
 
 void SaveCheckpoint(const fs::path& run_dir, const PpoTrainer& trainer, const LoopState& s,
@@ -77,6 +79,8 @@ void SaveCheckpoint(const fs::path& run_dir, const PpoTrainer& trainer, const Lo
   w.Doubles(std::vector<double>(s.recent_returns.begin(), s.recent_returns.end()));
   w.U64(s.episodes_csv_size);
   w.U64(s.updates_csv_size);
+  w.Tag("diagnostics");  // last, optional for the reader (older checkpoints end before it)
+  w.U64(s.diagnostics_csv_size);
   const fs::path dir = run_dir / "checkpoints";
   char name[40];
   std::snprintf(name, sizeof name, "step-%012lld.ckpt", static_cast<long long>(s.env_steps));
@@ -90,7 +94,7 @@ void SaveCheckpoint(const fs::path& run_dir, const PpoTrainer& trainer, const Lo
 }
 
 LoopState LoadCheckpoint(const fs::path& file, PpoTrainer& trainer, std::int64_t min_episodes_csv,
-                         std::int64_t min_updates_csv) {
+                         std::int64_t min_updates_csv, std::int64_t min_diagnostics_csv) {
   CheckpointReader r = CheckpointReader::Open(file);
   trainer.Load(r);
   r.ExpectTag("loop");
@@ -107,6 +111,11 @@ LoopState LoadCheckpoint(const fs::path& file, PpoTrainer& trainer, std::int64_t
   // Each log keeps at least its header line.
   s.episodes_csv_size = static_cast<std::uint64_t>(r.I64In(min_episodes_csv, 1'000'000'000'000'000, "episodes.csv size"));
   s.updates_csv_size = static_cast<std::uint64_t>(r.I64In(min_updates_csv, 1'000'000'000'000'000, "updates.csv size"));
+  if (!r.AtEnd()) {
+    r.ExpectTag("diagnostics");
+    s.diagnostics_csv_size = static_cast<std::uint64_t>(
+        r.I64In(min_diagnostics_csv, 1'000'000'000'000'000, "diagnostics.csv size"));
+  }
   return s;
 }
 
@@ -177,16 +186,27 @@ TrainResult Train(const TrainOptions& options, Environment& env, const Demonstra
       "step,update,buffer,policy_loss,value_loss,entropy,approx_kl,clip_fraction,learning_rate,"
       "epsilon,beta,d_loss,d_gradient_penalty,d_accuracy_policy,d_accuracy_expert,d_mean_policy,"
       "d_mean_expert,bc_loss";
+  // Beside updates.csv rather than in it, so that file and its readers stay as they were.
+  std::string diagnostics_header =
+      "step,update,adv_mean,adv_std,adv_positive,entropy_before,entropy_after,kl_before_after,"
+      "entropy_drive";
+  for (const auto& s : trainer.signal_names())
+    for (const char* c : {"adv_mean", "adv_std", "adv_abs_mean", "return_mean", "value_mean",
+                          "value_squared_error", "value_loss", "value_clipped", "entropy_drive"})
+      diagnostics_header += std::string(",") + c + "_" + s;
 
   TrainResult result;
   LoopState st;
   const fs::path latest = LatestCheckpoint(run_dir);
   const fs::path episodes_path = run_dir / "episodes.csv", updates_path = run_dir / "updates.csv";
+  const fs::path diagnostics_path = run_dir / "diagnostics.csv";
   if (!latest.empty()) {
     st = LoadCheckpoint(latest, trainer, static_cast<std::int64_t>(episode_header.size()) + 1,
-                        static_cast<std::int64_t>(update_header.size()) + 1);
+                        static_cast<std::int64_t>(update_header.size()) + 1,
+                        static_cast<std::int64_t>(diagnostics_header.size()) + 1);
     CutTo(episodes_path, st.episodes_csv_size);
     CutTo(updates_path, st.updates_csv_size);
+    if (st.diagnostics_csv_size > 0) CutTo(diagnostics_path, st.diagnostics_csv_size);
     result.resumed = true;
   } else {
     WriteFileAtomic(run_dir / "config.yaml", TrainOptionsToYaml(options));
@@ -197,6 +217,9 @@ TrainResult Train(const TrainOptions& options, Environment& env, const Demonstra
   }
   CsvLog episodes_csv(episodes_path, episode_header, latest.empty());
   CsvLog updates_csv(updates_path, update_header, latest.empty());
+  // A checkpoint from before diagnostics.csv existed: the file starts again from here.
+  CsvLog diagnostics_csv(diagnostics_path, diagnostics_header,
+                         latest.empty() || st.diagnostics_csv_size == 0);
   // Wall-clock progress, kept across resumes (never cut): what the run's active training time
   // was, without the gaps between a kill and its resume.
   const fs::path timing_path = run_dir / "timing.csv";
@@ -283,6 +306,16 @@ TrainResult Train(const TrainOptions& options, Environment& env, const Demonstra
         }
         row += "," + (u.has_bc ? Num(u.bc_loss) : std::string());
         updates_csv.Row(row);
+        const UpdateDiagnostics& dg = u.diagnostics;
+        std::string drow = std::to_string(st.env_steps) + "," + std::to_string(st.updates);
+        for (double v : {dg.adv_mean, dg.adv_std, dg.adv_positive, dg.entropy_before,
+                         dg.entropy_after, dg.kl_before_after, dg.entropy_drive})
+          drow += "," + Num(v);
+        for (const SignalDiagnostics& d : dg.signals)
+          for (double v : {d.adv_mean, d.adv_std, d.adv_abs_mean, d.return_mean, d.value_mean,
+                           d.value_squared_error, d.value_loss, d.value_clipped, d.entropy_drive})
+            drow += "," + Num(v);
+        diagnostics_csv.Row(drow);
       }
     }
 
@@ -307,6 +340,7 @@ TrainResult Train(const TrainOptions& options, Environment& env, const Demonstra
         st.last_checkpoint = st.env_steps;
         st.episodes_csv_size = episodes_csv.size();
         st.updates_csv_size = updates_csv.size();
+        st.diagnostics_csv_size = diagnostics_csv.size();
         SaveCheckpoint(run_dir, trainer, st, options.keep_checkpoints);
         timing("checkpoint");
       }
@@ -331,6 +365,7 @@ TrainResult Train(const TrainOptions& options, Environment& env, const Demonstra
   st.last_checkpoint = st.env_steps;
   st.episodes_csv_size = episodes_csv.size();
   st.updates_csv_size = updates_csv.size();
+  st.diagnostics_csv_size = diagnostics_csv.size();
   SaveCheckpoint(run_dir, trainer, st, options.keep_checkpoints);
   timing("end");
   return finish(true);

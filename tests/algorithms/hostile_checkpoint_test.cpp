@@ -3,6 +3,7 @@
 // stops the run.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -37,8 +38,9 @@ void Craft(const fs::path& file, Edit edit) {
   std::string bytes = ReadFile(file);
   std::string payload = bytes.substr(kHeader, bytes.size() - kHeader - 8);
   edit(payload);
-  const std::uint64_t sum = Fnv1a(payload);
+  const std::uint64_t sum = Fnv1a(payload), size = payload.size();
   bytes = bytes.substr(0, kHeader) + payload + std::string(reinterpret_cast<const char*>(&sum), 8);
+  std::memcpy(bytes.data() + 12, &size, 8);  // an edit may shorten the payload
   WriteFileAtomic(file, bytes);
 }
 
@@ -102,6 +104,25 @@ class CraftedCheckpoint : public ::testing::Test {
   CartPole env_;
 };
 
+// A checkpoint written before diagnostics.csv existed ends before its section: it resumes, and
+// diagnostics.csv starts again (header, then the updates after the resume only).
+TEST_F(CraftedCheckpoint, ACheckpointWithoutTheDiagnosticsSectionStillResumes) {
+  Craft(checkpoint_, [](std::string& p) {
+    const size_t at = AfterTag(p, "diagnostics") - (8 + std::string("diagnostics").size());
+    ASSERT_EQ(p.size(), at + 8 + 11 + 8);  // the last section: its tag and one u64
+    p.resize(at);
+  });
+  const TrainResult r = Train(options_, env_, nullptr, dir_);
+  EXPECT_TRUE(r.resumed);
+  EXPECT_TRUE(r.finished);
+  auto lines = [](const std::string& text) { return std::count(text.begin(), text.end(), '\n'); };
+  const std::string diagnostics = ReadFile(dir_ / "diagnostics.csv");
+  EXPECT_EQ(diagnostics.rfind("step,update,adv_mean,", 0), 0u);
+  const long updates = lines(ReadFile(dir_ / "updates.csv")) - 1;
+  EXPECT_GT(lines(diagnostics) - 1, 0);
+  EXPECT_LT(lines(diagnostics) - 1, updates);
+}
+
 TEST_F(CraftedCheckpoint, NegativeStepCountIsRefusedNotTrainedForEver) {
   Craft(checkpoint_, [](std::string& p) { Put<std::int64_t>(p, AfterTag(p, "loop"), -1'000'000'000'000'000); });
   ExpectRefused("environment steps is -1000000000000000, expected 0..");
@@ -113,7 +134,8 @@ TEST_F(CraftedCheckpoint, MoreEpisodesThanStepsIsRefused) {
 }
 
 TEST_F(CraftedCheckpoint, ZeroEpisodesFileSizeIsRefused) {
-  Craft(checkpoint_, [](std::string& p) { Put<std::uint64_t>(p, p.size() - 16, 0); });
+  // episodes.csv's size, then updates.csv's, then the diagnostics section (tag and size).
+  Craft(checkpoint_, [](std::string& p) { Put<std::uint64_t>(p, p.size() - 27 - 16, 0); });
   ExpectRefused("episodes.csv size is 0");
 }
 

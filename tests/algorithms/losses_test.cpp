@@ -138,13 +138,57 @@ TEST(Losses, BcLossGradient) {
             1e-5);
 }
 
-// BCE + 10 x gradient penalty, including the second-order terms, against finite differences.
+TEST(Losses, ValueHeadStatsSplitTheValueLoss) {
+  MatrixXd v(2, 3), v_old(2, 3), g(2, 3), dv;
+  v << 1.0, 0.5, -0.2,  0.0, 2.0, 1.0;
+  v_old << 0.9, 0.0, -0.2,  0.0, 1.0, 1.1;
+  g << 2.0, 0.0, 0.3,  0.0, 0.0, 1.05;
+  std::vector<ValueHeadStats> h;
+  const double loss = ValueLoss(v, v_old, g, 0.2, dv, &h);
+  MatrixXd dv_plain;
+  EXPECT_EQ(loss, ValueLoss(v, v_old, g, 0.2, dv_plain));
+  EXPECT_TRUE(dv == dv_plain);
+  ASSERT_EQ(h.size(), 2u);
+  EXPECT_NEAR(0.5 * (h[0].loss + h[1].loss), loss, 1e-15);
+  // Head 0: squared errors 1, 0.25, 0.25 (sample 1 moved 0.5 past the clip, but its
+  // unclipped error is the larger, so its gradient stays).
+  EXPECT_NEAR(h[0].squared_error, (1.0 + 0.25 + 0.25) / 3, 1e-15);
+  EXPECT_EQ(h[0].zeroed, 0.0);
+  EXPECT_EQ(h[1].zeroed, 0.0);
+  // One sample moved past the clip on the side where the clipped error is the larger:
+  // (G - V)^2 = 0 < (G - V_clip)^2 = 0.64, so the clipped term is taken and its gradient is 0.
+  MatrixXd v1(1, 1), o1(1, 1), g1(1, 1);
+  v1 << 1.0;
+  o1 << 0.0;
+  g1 << 1.0;
+  ValueLoss(v1, o1, g1, 0.2, dv, &h);
+  EXPECT_EQ(h[0].zeroed, 1.0);
+  EXPECT_EQ(dv(0, 0), 0.0);
+  EXPECT_NEAR(h[0].loss, 0.64, 1e-15);
+}
+
+TEST(Losses, KlOfTheUnmaskedPolicies) {
+  const MultiCategorical dist({2, 3});
+  const double a[5] = {0.0, 0.0, 1.0, 0.0, -1.0}, b[5] = {1.0, 0.0, 1.0, 0.0, -1.0};
+  EXPECT_EQ(dist.Kl(a, a), 0.0);
+  // Branch 0: p = (1/2, 1/2), q = softmax(1, 0); branch 1 identical.
+  const double q0 = std::exp(1.0) / (std::exp(1.0) + 1), q1 = 1 - q0;
+  EXPECT_NEAR(dist.Kl(a, b), 0.5 * std::log(0.5 / q0) + 0.5 * std::log(0.5 / q1), 1e-15);
+}
+
+// BCE + 10 x gradient penalty, including the second-order terms, against finite differences,
+// for each penalty mode (ML-Agents' one-centred, zero-centred, R1) and reward.
 TEST(Losses, DiscriminatorLossWithGradientPenalty) {
+  for (const GradientPenaltyMode mode :
+       {GradientPenaltyMode::kOneCentred, GradientPenaltyMode::kZeroCentred, GradientPenaltyMode::kR1})
   for (bool use_actions : {false, true}) {
+    SCOPED_TRACE(GradientPenaltyModeName(mode) + (use_actions ? ", use_actions" : ""));
     Rng rng(6);
     GailOptions o;
     o.hidden_units = 6;
     o.use_actions = use_actions;
+    o.gradient_penalty_mode = mode;
+    o.reward = use_actions ? GailReward::kLogit : GailReward::kMlAgents;
     Discriminator d(o, 4, {3}, rng);
     MatrixXd eo(4, 7), po(4, 7);
     ActionMatrix ea(1, 7), pa(1, 7);
@@ -171,9 +215,24 @@ TEST(Losses, DiscriminatorLossWithGradientPenalty) {
       return copy.Loss(e, p, alpha, nullptr, nullptr);
     };
     EXPECT_LT(test::RelativeError(grad, test::NumericGradient(f, d.net().params())), 1e-5);
+    // The penalty as its definition, from an input gradient taken by finite differences.
+    double gp = 0;
+    for (int j = 0; j < 7; ++j) {
+      const VectorXd x = mode == GradientPenaltyMode::kR1
+                             ? VectorXd(e.col(j))
+                             : VectorXd(alpha.col(j).array() * e.col(j).array() +
+                                        (1 - alpha.col(j).array()) * p.col(j).array());
+      auto dj = [&](const VectorXd& xi) { return d.Probability(MatrixXd(xi))(0); };
+      const double n2 = test::NumericGradient(dj, x).squaredNorm();
+      gp += mode == GradientPenaltyMode::kOneCentred ? std::pow(std::sqrt(n2 + 1e-7) - 1, 2) : n2;
+    }
+    EXPECT_NEAR(st.gradient_penalty, gp / 7, 1e-8);
     const VectorXd r = d.Reward(p);
     const VectorXd prob = d.Probability(p);
-    for (int j = 0; j < 7; ++j) EXPECT_NEAR(r(j), -std::log(1 - prob(j) + 1e-7), 1e-12);
+    for (int j = 0; j < 7; ++j) {
+      if (o.reward == GailReward::kLogit) EXPECT_NEAR(r(j), std::log(prob(j)) - std::log(1 - prob(j)), 1e-10);
+      else EXPECT_NEAR(r(j), -std::log(1 - prob(j) + 1e-7), 1e-12);
+    }
   }
 }
 

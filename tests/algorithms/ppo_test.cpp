@@ -194,6 +194,94 @@ TEST(Options, DiscriminatorScheduleIsConstantByDefaultAndWrittenOnlyWhenLinear) 
   ExpectRefused("reward_signals:\n  gail: {learning_rate_schedule: cosine}\n", "expected one of constant, linear");
 }
 
+TEST(Options, PenaltyModeAndRewardDefaultToMlAgentsAndAreWrittenOnlyWhenChanged) {
+  const std::string mix = "reward_signals:\n  extrinsic: {strength: 0.2}\n  gail: {strength: 0.8}\n";
+  const TrainOptions d = ParseTrainOptions(YamlMap::Parse(mix, "<test>"));
+  EXPECT_EQ(d.gail.gradient_penalty_mode, GradientPenaltyMode::kOneCentred);
+  EXPECT_EQ(d.gail.reward, GailReward::kMlAgents);
+  const std::string yaml_default = TrainOptionsToYaml(d);
+  EXPECT_EQ(yaml_default.find("gradient_penalty_mode"), std::string::npos);
+  EXPECT_EQ(yaml_default.find("    reward:"), std::string::npos);
+  for (const char* mode : {"zero-centred", "r1"}) {
+    const TrainOptions o = ParseTrainOverrides(
+        YamlMap::Parse(std::string("reward_signals: {gail: {gradient_penalty_mode: ") + mode +
+                           ", reward: logit}}\n", "<override>"),
+        d);
+    EXPECT_EQ(GradientPenaltyModeName(o.gail.gradient_penalty_mode), mode);
+    EXPECT_EQ(o.gail.reward, GailReward::kLogit);
+    EXPECT_DOUBLE_EQ(o.gail.strength, 0.8);  // merged: the rest as it was
+    const std::string yaml = TrainOptionsToYaml(o);
+    EXPECT_NE(yaml.find(std::string("    gradient_penalty_mode: ") + mode + "\n"), std::string::npos);
+    EXPECT_NE(yaml.find("    reward: logit\n"), std::string::npos);
+    EXPECT_EQ(TrainOptionsToYaml(ParseTrainOptions(YamlMap::Parse(yaml, "config.yaml"))), yaml);
+  }
+  ExpectRefused("reward_signals:\n  gail: {gradient_penalty_mode: two-centred}\n",
+                "expected one of one-centred, zero-centred, r1");
+  ExpectRefused("reward_signals:\n  gail: {reward: airl}\n", "expected one of mlagents, logit");
+}
+
+TEST(PpoTrainer, TheLogitRewardIsTheDiscriminatorsLogitAndCanBeNegative) {
+  Rng rng(1);
+  const Demonstrations demos = ScriptedCartPoleDemos(2, rng);
+  auto gail_rewards = [&](GailReward reward) {
+    TrainOptions o = Small();
+    o.gail.enabled = true;
+    o.gail.hidden_units = 8;
+    o.gail.reward = reward;
+    PpoTrainer t(o, 4, {2}, &demos);
+    t.ProcessTrajectory(MakeTrajectory(17, false));
+    t.Update();
+    return t.ProcessTrajectory(MakeTrajectory(5, false))[1];  // 5 steps of strength 1
+  };
+  const double mlagents = gail_rewards(GailReward::kMlAgents), logit = gail_rewards(GailReward::kLogit);
+  // The same discriminator (same seed, same update) gives sum -log(1 - D + 1e-7) and
+  // sum log D - log(1 - D), which is smaller by -sum log D > 0.
+  EXPECT_GT(mlagents, 0.0);
+  EXPECT_LT(logit, mlagents - 1e-3);
+}
+
+TEST(PpoTrainer, DiagnosticsDescribeTheBufferAndTheUpdate) {
+  Rng rng(1);
+  const Demonstrations demos = ScriptedCartPoleDemos(2, rng);
+  TrainOptions o = Small();
+  o.extrinsic.strength = 0.2;
+  o.gail.enabled = true;
+  o.gail.hidden_units = 8;
+  PpoTrainer t(o, 4, {2}, &demos);
+  t.ProcessTrajectory(MakeTrajectory(12, false));
+  t.ProcessTrajectory(MakeTrajectory(5, true));
+  const UpdateStats u = t.Update();
+  const UpdateDiagnostics& d = u.diagnostics;
+  ASSERT_EQ(d.signals.size(), 2u);
+  // The first policy is nearly uniform over 2 actions, and the update moves it a little.
+  EXPECT_NEAR(d.entropy_before, std::log(2.0), 1e-3);
+  EXPECT_GT(d.kl_before_after, 0.0);
+  EXPECT_LT(d.kl_before_after, 0.1);
+  EXPECT_NEAR(d.entropy_after, d.entropy_before, 0.05);
+  // Extrinsic rewards are all 0.2 and GAIL's 0 (gated before the first update): the GAIL
+  // stream's returns are its bootstrapped values only, the extrinsic's are larger.
+  EXPECT_GT(d.signals[0].return_mean, d.signals[1].return_mean);
+  EXPECT_GE(d.signals[0].adv_abs_mean, std::abs(d.signals[0].adv_mean));
+  EXPECT_GE(d.adv_positive, 0.0);
+  EXPECT_LE(d.adv_positive, 1.0);
+  for (const SignalDiagnostics& s : d.signals) {
+    EXPECT_GE(s.value_clipped, 0.0);
+    EXPECT_LE(s.value_clipped, 1.0);
+    EXPECT_GE(s.value_loss, s.value_squared_error - 1e-15);  // max(a, b) >= a
+  }
+  // The two heads' clipped losses average to the logged value loss (both are minibatch means).
+  EXPECT_NEAR(0.5 * (d.signals[0].value_loss + d.signals[1].value_loss), u.value_loss, 1e-12);
+  // Without the buffer normalisation the streams' drives add up to the whole.
+  o.advantage_normalization = AdvantageNormalization::kNone;
+  PpoTrainer raw(o, 4, {2}, &demos);
+  raw.ProcessTrajectory(MakeTrajectory(12, false));
+  raw.ProcessTrajectory(MakeTrajectory(5, true));
+  const UpdateDiagnostics r = raw.Update().diagnostics;
+  EXPECT_GT(std::abs(r.entropy_drive), 0.0);
+  EXPECT_NEAR(r.entropy_drive, r.signals[0].entropy_drive + r.signals[1].entropy_drive,
+              1e-12 + 1e-9 * std::abs(r.entropy_drive));
+}
+
 TEST(Options, OverridesMergeRewardSignalsAHyperparameterFileReplacesThem) {
   const TrainOptions base = ParseTrainOptions(YamlMap::Parse(
       "reward_signals:\n  extrinsic: {strength: 0.2, gamma: 0.99}\n  gail: {strength: 0.8, gamma: 0.9}\n", "<base>"));

@@ -65,6 +65,40 @@ TEST(Train, SameSeedGivesBitIdenticalMetrics) {
   EXPECT_NE(ReadFile(a / "episodes.csv"), ReadFile(c / "episodes.csv"));
 }
 
+std::uint64_t Fnv1a(const std::string& s) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+// The defaults train as they always did: the metrics of three short CartPole runs (PPO, GAIL
+// with and without normalisation) hash to the values main's code gave at 7eaa79b, before the
+// update diagnostics, the logit reward and the penalty modes existed. A change here means every
+// committed run folder would train differently; if it is intended, say so and update the hashes.
+TEST(Train, DefaultsGiveTheNumbersTheyAlwaysGave) {
+  struct Expected {
+    bool gail, normalize;
+    std::uint64_t episodes, updates;
+    double final_mean_return;
+  };
+  for (const Expected& e : {Expected{false, false, 0xa55f23e9483819dull, 0x11ff07b087bfba61ull, 21.399999999999999},
+                            Expected{true, true, 0x2b980b161861c77dull, 0x83462171bfc16036ull, 23.100000000000001},
+                            Expected{true, false, 0x6df515925461c0a7ull, 0x341433eecc144774ull, 27.850000000000001}}) {
+    SCOPED_TRACE(std::string(e.gail ? "gail" : "ppo") + (e.normalize ? ", normalize" : ""));
+    TrainOptions o = Quick(e.gail);
+    o.normalize = e.normalize;
+    const fs::path dir = Scratch("defaults");
+    CartPole env;
+    const TrainResult r = Train(o, env, &Demos(), dir);
+    EXPECT_EQ(Fnv1a(ReadFile(dir / "episodes.csv")), e.episodes);
+    EXPECT_EQ(Fnv1a(ReadFile(dir / "updates.csv")), e.updates);
+    EXPECT_EQ(r.final_mean_return, e.final_mean_return);
+  }
+}
+
 class ResumeTest : public ::testing::TestWithParam<bool> {};
 
 TEST_P(ResumeTest, KilledAndResumedEqualsUninterrupted) {
@@ -87,6 +121,7 @@ TEST_P(ResumeTest, KilledAndResumedEqualsUninterrupted) {
   EXPECT_EQ(resumed.steps, ref.steps);
   EXPECT_EQ(ReadFile(cut / "episodes.csv"), ReadFile(full / "episodes.csv"));
   EXPECT_EQ(ReadFile(cut / "updates.csv"), ReadFile(full / "updates.csv"));
+  EXPECT_EQ(ReadFile(cut / "diagnostics.csv"), ReadFile(full / "diagnostics.csv"));
   // A finished run returns at once with the same result.
   const TrainResult again = Train(o, env, &Demos(), cut);
   EXPECT_EQ(again.final_mean_return, ref.final_mean_return);

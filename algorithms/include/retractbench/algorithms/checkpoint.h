@@ -64,6 +64,9 @@ class CheckpointReader {
   std::int64_t I64In(std::int64_t lo, std::int64_t hi, const std::string& what);
   void RequireFinite(const double* data, std::size_t n, const std::string& what) const;
   [[noreturn]] void Fail(const std::string& message) const;
+  // True once every payload byte has been read: a section added at the end of a newer format
+  // is optional, so older checkpoints still load.
+  bool AtEnd() const { return pos_ == payload_.size(); }
   const std::string& source() const { return source_; }
 
  private:

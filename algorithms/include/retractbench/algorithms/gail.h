@@ -34,10 +34,14 @@ class Discriminator {
   Eigen::MatrixXd Input(const Eigen::MatrixXd& obs, const ActionMatrix& actions,
                         const Eigen::VectorXd& done) const;
   Eigen::VectorXd Probability(const Eigen::MatrixXd& input) const;  // D
-  Eigen::VectorXd Reward(const Eigen::MatrixXd& input) const;       // -log(1 - D + 1e-7)
+  // -log(1 - D + 1e-7), or with `reward: logit` log D - log(1 - D) (the pre-sigmoid output).
+  Eigen::VectorXd Reward(const Eigen::MatrixXd& input) const;
 
-  // L = -mean(log(D(e) + eps) + log(1 - D(p) + eps)) + w * mean((sqrt(|dD/dx(x_hat)|^2 + eps)
-  // - 1)^2), x_hat = alpha e + (1 - alpha) p elementwise. Adds dL/dparams to `grad` if given.
+  // L = -mean(log(D(e) + eps) + log(1 - D(p) + eps)) + w * GP, with g = dD/dx and
+  //   one-centred:  GP = mean((sqrt(|g(x_hat)|^2 + eps) - 1)^2), x_hat = alpha e + (1 - alpha) p
+  //                 elementwise (ML-Agents);
+  //   zero-centred: GP = mean(|g(x_hat)|^2);   r1: GP = mean(|g(e)|^2) (alpha unused).
+  // Adds dL/dparams to `grad` if given.
   double Loss(const Eigen::MatrixXd& expert, const Eigen::MatrixXd& policy,
               const Eigen::MatrixXd& alpha, Eigen::VectorXd* grad,
               DiscriminatorStats* stats) const;

@@ -41,6 +41,9 @@ class MultiCategorical {
   void LogProbGrad(const double* logits, const std::uint8_t* mask, const int* actions,
                    double scale, double* dlogits) const;
   void EntropyGrad(const double* logits, double scale, double* dlogits) const;
+  // KL(p || q) of the unmasked softmaxes of two logit vectors, summed over branches (the
+  // diagnostics' measure of how far an update moved the policy).
+  double Kl(const double* p_logits, const double* q_logits) const;
 
  private:
   std::vector<int> sizes_, offsets_;
@@ -61,10 +64,20 @@ double PolicyLoss(const MultiCategorical& dist, const Eigen::MatrixXd& logits,
                   const Eigen::VectorXd& old_log_probs, const Eigen::VectorXd& advantages,
                   double epsilon, double beta, Eigen::MatrixXd& dlogits, PolicyLossStats* stats);
 
+// One value head's share of ValueLoss, means over the batch (diagnostics only).
+struct ValueHeadStats {
+  double loss = 0;           // max((G - V)^2, (G - V_clip)^2): the head's clipped loss
+  double squared_error = 0;  // (G - V)^2, the critic's error before the step
+  double zeroed = 0;         // share of samples whose gradient the clip zeroed (V_clip taken,
+                             // |V - V_old| > eps)
+};
+
 // L_V = mean over heads and samples of max((G - V)^2, (G - V_clip)^2),
-// V_clip = V_old + clip(V - V_old, -eps, eps). Values are (heads x B). Writes dL_V/dV.
+// V_clip = V_old + clip(V - V_old, -eps, eps). Values are (heads x B). Writes dL_V/dV. If
+// `heads` is given it receives one ValueHeadStats per head (the returned loss is unchanged).
 double ValueLoss(const Eigen::MatrixXd& values, const Eigen::MatrixXd& old_values,
-                 const Eigen::MatrixXd& returns, double epsilon, Eigen::MatrixXd& dvalues);
+                 const Eigen::MatrixXd& returns, double epsilon, Eigen::MatrixXd& dvalues,
+                 std::vector<ValueHeadStats>* heads = nullptr);
 
 // ML-Agents behavioural cloning (bc/model.py, discrete): mean over samples and all logits of
 // -log(softmax_branch(l) + 1e-7) * onehot(expert action), masks forced to ones.

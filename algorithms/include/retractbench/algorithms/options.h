@@ -19,6 +19,17 @@ struct ExtrinsicOptions {
   bool IsValid(std::string* why) const;  // fields named as in the YAML (strength, gamma)
 };
 
+// The GAIL reward from D = P(expert | s): ML-Agents' -log(1 - D + 1e-7) (never negative: a
+// survival bonus), or the logit log D - log(1 - D) (AIRL's form, Fu et al. 2018, arXiv
+// 1710.11248; negative where the discriminator calls a state the policy's).
+enum class GailReward { kMlAgents, kLogit };
+// The discriminator's gradient penalty, on g = dD/dx: ML-Agents' one-centred WGAN-GP form
+// (sqrt(|g|^2 + 1e-7) - 1)^2 at elementwise interpolates of expert and policy samples
+// (Gulrajani et al. 2017); zero-centred |g|^2 at the same interpolates (Thanh-Tung et al. 2019,
+// arXiv 1902.03984); or R1, |g|^2 at the expert samples (Mescheder et al. 2018, arXiv
+// 1801.04406). Every mode draws the same interpolation weights, so the random stream is shared.
+enum class GradientPenaltyMode { kOneCentred, kZeroCentred, kR1 };
+
 struct GailOptions {
   bool enabled = false;         // present in reward_signals
   double strength = 1.0;        // GAIL reward multiplier, [0, 1000] (the paper: 0.8)
@@ -32,6 +43,9 @@ struct GailOptions {
   int hidden_units = 128;       // TF discriminator: 2 x 128 Swish (gail/model.py h_size), [1, 2048]
   int num_layers = 2;           // discriminator hidden layers, [0, 16]
   double gradient_penalty = 10.0;  // WGAN-GP weight, hard-coded in ML-Agents, [0, 1e6]
+  // gradient_penalty_mode: one-centred (ML-Agents) | zero-centred | r1; the weight above applies.
+  GradientPenaltyMode gradient_penalty_mode = GradientPenaltyMode::kOneCentred;
+  GailReward reward = GailReward::kMlAgents;  // reward: mlagents (ML-Agents) | logit
   // TF / <= release_14: at a true terminal the GAIL stream still bootstraps with V_gail(s').
   // false = release_15+ (#4971): zero bootstrap at terminals like the extrinsic stream.
   bool bootstrap_terminal = true;
@@ -94,6 +108,11 @@ struct TrainOptions {
   // and batch_size <= buffer_size; fields named by their YAML keys.
   bool IsValid(std::string* why) const;
 };
+
+// The YAML names of the enums above ("one-centred", "zero-centred", "r1"; "mlagents", "logit").
+std::string GradientPenaltyModeName(GradientPenaltyMode mode);
+GradientPenaltyMode ParseGradientPenaltyMode(const std::string& name);  // throws rb::Error
+std::string GailRewardName(GailReward reward);
 
 // Reads a hyperparameter YAML (see data/hyperparameters/). Every key is checked; unknown keys
 // and out-of-range values throw rb::Error naming file, line and key. Keys absent from the file

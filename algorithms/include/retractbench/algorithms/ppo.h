@@ -33,6 +33,36 @@ struct Trajectory {
   void clear();
 };
 
+// Per-update diagnostics (train.h's diagnostics.csv): what the update was fed and what it did,
+// to tell why a policy's entropy moves. Computing them changes no training number: they use no
+// random numbers and touch no parameters.
+struct SignalDiagnostics {
+  // The signal's GAE advantage over the buffer, G - V_old, before the mean over signals and the
+  // normalisation: mean, population std, mean of |A|.
+  double adv_mean = 0, adv_std = 0, adv_abs_mean = 0;
+  double return_mean = 0, value_mean = 0;  // G and V_old over the buffer
+  // Means over the update's minibatches: (G - V)^2 with the critic before its step, the head's
+  // clipped value loss, and the share of samples whose value gradient the clip zeroed.
+  double value_squared_error = 0, value_loss = 0, value_clipped = 0;
+  // This signal's part of entropy_drive: its advantage / number of signals, scaled as the
+  // buffer normalisation scales the mixed advantage (the parts sum to entropy_drive up to the
+  // normalisation's mean shift).
+  double entropy_drive = 0;
+};
+
+struct UpdateDiagnostics {
+  double adv_mean = 0, adv_std = 0;  // the mixed advantage (mean over signals), before normalisation
+  double adv_positive = 0;           // share of experiences whose advantage is > 0
+  // Mean joint entropy of the unmasked policy over the buffer's states, before the update (the
+  // acting policy) and after it; mean KL(before || after) over the same states.
+  double entropy_before = 0, entropy_after = 0, kl_before_after = 0;
+  // -mean(A (log pi_old(a|s) + H_old(s))), A the advantage the surrogate sees: the first-order
+  // change of entropy a policy-gradient step makes (a softmax policy's entropy falls when
+  // likely actions have positive advantage). > 0: the surrogate alone pushes entropy up.
+  double entropy_drive = 0;
+  std::vector<SignalDiagnostics> signals;  // order of signal_names()
+};
+
 struct UpdateStats {
   std::int64_t step = 0;  // trainer step (experiences processed) at the update
   int buffer = 0;         // experiences in the buffer
@@ -42,6 +72,7 @@ struct UpdateStats {
   DiscriminatorStats discriminator;  // averaged over the update's discriminator steps
   bool has_bc = false;
   double bc_loss = 0;
+  UpdateDiagnostics diagnostics;
 };
 
 // GAE as ML-Agents get_gae: delta_t = r_t + gamma V_{t+1} - V_t with V_n = bootstrap,
@@ -88,6 +119,14 @@ class PpoTrainer {
     bool zero_bootstrap_at_terminal;
   };
   Eigen::MatrixXd Normalized(const Eigen::MatrixXd& obs) const;
+  // UpdateDiagnostics from the buffer before the update (advantages, values, the acting
+  // policy; `adv`: the advantages the surrogate will see). Returns the policy's logits on
+  // `obs_n`, for DiagnoseAfter.
+  Eigen::MatrixXd DiagnoseBefore(const Eigen::MatrixXd& obs_n, const Eigen::VectorXd& adv,
+                                 UpdateDiagnostics& d) const;
+  // entropy_after and kl_before_after, once the epochs are done.
+  void DiagnoseAfter(const Eigen::MatrixXd& obs_n, const Eigen::MatrixXd& logits_before,
+                     UpdateDiagnostics& d) const;
   void UpdateBehavioralCloning(UpdateStats& stats);
   // One epoch of BC minibatches: shuffles `order` (kept across epochs) and takes `batches`
   // minibatches of `batch` columns of obs_n / actions in it, each an Adam step of the actor;

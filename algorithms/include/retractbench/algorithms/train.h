@@ -10,6 +10,11 @@
 //   updates.csv            step,update,buffer,policy_loss,value_loss,entropy,approx_kl,
 //                          clip_fraction,learning_rate,epsilon,beta,d_loss,d_gradient_penalty,
 //                          d_accuracy_policy,d_accuracy_expert,d_mean_policy,d_mean_expert,bc_loss
+//   diagnostics.csv        step,update, then what the update was fed and did (UpdateDiagnostics,
+//                          ppo.h): adv_mean,adv_std,adv_positive,entropy_before,entropy_after,
+//                          kl_before_after,entropy_drive, and per signal <column>_<signal> for
+//                          adv_mean,adv_std,adv_abs_mean,return_mean,value_mean,
+//                          value_squared_error,value_loss,value_clipped,entropy_drive
 //   checkpoints/step-<env steps, 12 digits>.ckpt
 //   timing.csv             unix_time_s,step,event: "start" when a session starts training (at
 //                          the resumed step), "checkpoint" after each checkpoint, "end" at
