@@ -11,12 +11,15 @@
 namespace rb {
 
 std::string HeatmapCsv(const std::vector<HeatmapCell>& cells) {
-  std::string out = "ix,iy,x_mm,y_mm,exposure,success_rate,tear_rate,grasp_rate,grasp_to_tumour_mm\n";
+  std::string out =
+      "ix,iy,x_mm,y_mm,exposure,success_rate,tear_rate,grasp_rate,grasp_to_tumour_mm,"
+      "exposure_at_target,reached_target\n";
   for (const HeatmapCell& c : cells) {
     out += CsvLine({std::to_string(c.ix), std::to_string(c.iy), FormatNumber(c.x_mm),
                     FormatNumber(c.y_mm), FormatNumber(c.exposure), FormatNumber(c.success_rate),
                     FormatNumber(c.tear_rate), FormatNumber(c.grasp_rate),
-                    FormatNumber(c.grasp_to_tumour_mm)});
+                    FormatNumber(c.grasp_to_tumour_mm), FormatNumber(c.exposure_at_target),
+                    std::to_string(c.reached_target)});
   }
   return out;
 }
@@ -31,6 +34,8 @@ struct GridMetric {
   double lo = 0, hi = 1;    // colour range
   bool bright_is_low = false;  // palette reversed: low values bright (e.g. near the tumour)
   std::string format;       // printf format of the cell labels
+  std::string label;        // a gnuplot expression for the labels instead (empty: format)
+  std::string empty_note = "no value";  // written on a panel whose every cell is empty
 };
 
 // A panel's letter: a to z, then aa, ab, ... (a suite may have more than 26 algorithms).
@@ -104,7 +109,7 @@ Figure GridHeatmap(const GridMetric& m, const std::string& backend,
     const std::string file = m.name + "-" + backend + "-" + algo + ".csv";
     f.data[file] = HeatmapCsv(grid);
     const std::string q = GnuplotQuote(file);
-    const std::string label = "sprintf(\"" + m.format + "\", " + col + ")";
+    const std::string label = m.label.empty() ? "sprintf(\"" + m.format + "\", " + col + ")" : m.label;
     // gnuplot skips a row with an empty value (a start from which no seed grasped has no grasp
     // distance), and `with image` then infers a wrong grid or fails: such a panel draws its cells
     // as boxes instead, leaving the empty ones blank.
@@ -115,7 +120,18 @@ Figure GridHeatmap(const GridMetric& m, const std::string& backend,
     } else {
       image << "using 3:4:" << m.column << " with image notitle";
     }
-    b << "set title " << GnuplotQuote("(" + PanelLetter(panel++) + ") " + AlgoLabel(algo)) << "\n"
+    std::ostringstream title;  // a stream, not '+': GCC 12's false -Wrestrict (bug 105651)
+    title << "(" << PanelLetter(panel++) << ") " << AlgoLabel(algo);
+    if (std::all_of(grid.begin(), grid.end(), [&](const HeatmapCell& c) { return std::isnan(c.*m.value); })) {
+      // Nothing to colour (gnuplot would skip the file with a warning): the starts as grey
+      // points and a note.
+      b << "set title " << GnuplotQuote(title.str()) << "\n"
+        << "set label 99 " << GnuplotQuote(m.empty_note) << " at graph 0.5, graph 0.5 center front\n"
+        << "plot " << q << " skip 1 using 3:4 with points pt 1 ps 0.4 lc rgb \"gray\" notitle\n"
+        << "unset label 99\n";
+      continue;
+    }
+    b << "set title " << GnuplotQuote(title.str()) << "\n"
       << "plot " << q << " skip 1 " << image.str() << ", \\\n"
       << "     " << q << " skip 1 using 3:4:(" << dark_cells << " ? " << label << " : \"\") "
       << "with labels left offset 0.3,-0.6 font \",8\" tc rgb \"white\" notitle, \\\n"
@@ -143,6 +159,27 @@ Figure HeatmapFigure(const std::string& backend,
   m.cblabel = "TE";
   m.column = 5;
   m.format = "%.2f";
+  return GridHeatmap(m, backend, cells, o);
+}
+
+Figure TargetExposureHeatmapFigure(const std::string& backend,
+                                   const std::map<std::string, std::vector<HeatmapCell>, AlgoOrder>& cells,
+                                   const SceneOutline& o) {
+  GridMetric m;
+  m.name = "target_exposure_heatmap";
+  m.title = "Tumour exposure at p_T over the start grid, " + backend;
+  m.caption = "TE from each of the " + std::to_string(o.nx * o.ny) +
+              " grid starts, mean over the seeds whose episode reached p_T (blank: none did; the "
+              "paper evaluates TE each time the end effector reaches p_T), policies trained and "
+              "evaluated on " + backend + ". Each cell's label is that mean and, after the slash, "
+              "how many seeds reached p_T from the start.";
+  m.heading = "TE at p_T by start position";
+  m.cblabel = "TE at p_T";
+  m.column = 10;
+  m.value = &HeatmapCell::exposure_at_target;
+  m.format = "%.2f";
+  m.label = "(valid(10) ? sprintf(\"%.2f/%d\", $10, $11) : \"\")";  // blank cells unlabelled
+  m.empty_note = "no seed reached p_T";
   return GridHeatmap(m, backend, cells, o);
 }
 

@@ -20,7 +20,7 @@ std::vector<HeatmapCell> ExposureGrid(const std::vector<const EvaluationRecord*>
       cells.push_back(c);
     }
   }
-  std::vector<double> grasp_sum(n, 0.0);
+  std::vector<double> grasp_sum(n, 0.0), target_sum(n, 0.0);
   for (const EvaluationRecord* e : evaluations) {
     if (e->per_start.size() != n) {
       throw Error("heatmap: evaluation on " + e->backend + " has " +
@@ -30,6 +30,10 @@ std::vector<HeatmapCell> ExposureGrid(const std::vector<const EvaluationRecord*>
       cells[i].exposure += e->per_start[i].CountedExposure();
       cells[i].success_rate += e->per_start[i].success;
       cells[i].tear_rate += e->per_start[i].tear;
+      if (e->per_start[i].success && e->per_start[i].exposure) {
+        cells[i].reached_target += 1;
+        target_sum[i] += *e->per_start[i].exposure;
+      }
       if (const auto& g = e->per_start[i].grasp_to_tumour_mm) {
         cells[i].grasp_rate += 1;
         grasp_sum[i] += *g;
@@ -44,6 +48,7 @@ std::vector<HeatmapCell> ExposureGrid(const std::vector<const EvaluationRecord*>
     c.tear_rate *= k;
     c.grasp_to_tumour_mm = c.grasp_rate > 0 ? grasp_sum[i] / c.grasp_rate : NAN;
     c.grasp_rate *= k;
+    c.exposure_at_target = c.reached_target > 0 ? target_sum[i] / c.reached_target : NAN;
   }
   return cells;
 }

@@ -146,7 +146,8 @@ Curves BaselineCurves(const Context& c, const Curves& curves) {
   return out;
 }
 
-// Two figures per training backend (exposure, grasp distance), from the evaluations on it.
+// Three figures per training backend (exposure, exposure at p_T, grasp distance), from the
+// evaluations on it.
 std::vector<Figure> HeatmapFigures(const Context& c) {
   std::vector<Figure> heatmaps;
   for (const auto& [backend, by_algo] : c.groups) {
@@ -161,6 +162,7 @@ std::vector<Figure> HeatmapFigures(const Context& c) {
     }
     if (!cells.empty()) {
       heatmaps.push_back(HeatmapFigure(backend, cells, c.outline));
+      heatmaps.push_back(TargetExposureHeatmapFigure(backend, cells, c.outline));
       heatmaps.push_back(GraspHeatmapFigure(backend, cells, c.outline));
     }
   }

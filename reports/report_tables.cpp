@@ -50,17 +50,26 @@ Table AteTable(const Context& c) {
   t.caption = "Average tumour exposure (ATE) over the " + std::to_string(c.outline.nx * c.outline.ny) +
               "-start grid, evaluated on the training backend";
   t.columns = {"Backend", "Algorithm", "Seeds", "ATE", "95% CI low", "95% CI high",
-               "Paper ATE (sim)", "Paper ATE (real)", "Success rate", "Tear rate"};
+               "Paper ATE (sim)", "Paper ATE (real)", "Success rate", "Tear rate", "TE at p_T",
+               "Episodes at p_T"};
   for (const auto& [backend, by_algo] : c.groups) {
     for (const auto& [algo, runs] : by_algo) {
       std::vector<std::vector<double>> groups;
       std::vector<double> success, tear;
+      double at_target_sum = 0;
+      int at_target = 0, episodes = 0;
       for (const RunRecord* r : runs) {
         auto it = r->evaluations.find(backend);
         if (it == r->evaluations.end()) continue;
         groups.push_back(CountedExposures(it->second));
         success.push_back(it->second.success_rate);
         tear.push_back(it->second.tear_rate);
+        for (const StartRecord& s : it->second.per_start) {
+          ++episodes;
+          if (!s.success || !s.exposure) continue;
+          ++at_target;
+          at_target_sum += *s.exposure;
+        }
       }
       if (groups.empty()) continue;
       const Interval ci = BootstrapMean(groups, c.options.bootstrap);
@@ -70,11 +79,17 @@ Table AteTable(const Context& c) {
                         FormatFixed(ci.low, 3), FormatFixed(ci.high, 3),
                         has_paper ? FormatFixed(paper->second.simulation, 2) : "",
                         has_paper ? FormatFixed(paper->second.real, 2) : "",
-                        FormatFixed(Mean(success), 3), FormatFixed(Mean(tear), 3)});
+                        FormatFixed(Mean(success), 3), FormatFixed(Mean(tear), 3),
+                        at_target > 0 ? FormatFixed(at_target_sum / at_target, 3) : "",
+                        std::to_string(at_target) + " of " + std::to_string(episodes)});
     }
   }
   const BootstrapOptions& b = c.options.bootstrap;
-  t.notes = "TE of an unsuccessful episode counts 0. ATE is the mean over seeds and starts. The " +
+  t.notes = "TE of an unsuccessful episode counts 0. ATE is the mean over seeds and starts. "
+            "TE at p_T is the other reading of the paper's \"we evaluate TE each time the EE "
+            "reaches p_T\": the mean TE over the episodes that reached p_T (all seeds and starts "
+            "pooled; empty if none did), beside their count, so ATE = TE at p_T x the share at "
+            "p_T. The " +
             FormatNumber(b.confidence * 100) + "% interval is a percentile bootstrap with " +
             std::to_string(b.resamples) + " resamples (seed " + std::to_string(b.seed) +
             ") drawing seeds with replacement, then starts with replacement within each seed. "

@@ -95,6 +95,41 @@ TEST(Heatmaps, GraspDistanceIsTheMeanOverTheSeedsThatGrasped) {
   EXPECT_EQ(g.body.find("boxxyerror"), std::string::npos) << g.body;
 }
 
+TEST(Heatmaps, TeAtTargetIsTheMeanOverTheSeedsThatReachedItWithTheirCount) {
+  const SceneOutline o;
+  EvaluationRecord a = Eval(0.0), b = Eval(0.2);
+  b.per_start[10].success = false;  // only a reached p_T from start 10
+  const std::vector<HeatmapCell> cells = ExposureGrid({&a, &b}, o);
+  EXPECT_NEAR(cells[11].exposure_at_target, (0.11 + 0.31) / 2, 1e-12);
+  EXPECT_EQ(cells[11].reached_target, 2);
+  EXPECT_NEAR(cells[10].exposure_at_target, 0.10, 1e-12);  // a's alone, where ATE counts b's 0
+  EXPECT_NEAR(cells[10].exposure, 0.05, 1e-12);
+  EXPECT_EQ(cells[10].reached_target, 1);
+  EXPECT_TRUE(std::isnan(cells[48].exposure_at_target));  // neither did
+  EXPECT_EQ(cells[48].reached_target, 0);
+  const Table t = ParseCsv(HeatmapCsv(cells), "heatmap.csv");
+  EXPECT_EQ(t.columns[9], "exposure_at_target");
+  EXPECT_EQ(t.columns[10], "reached_target");
+  EXPECT_EQ(t.rows[10][9], "0.1");
+  EXPECT_EQ(t.rows[10][10], "1");
+  EXPECT_EQ(t.rows[48][9], "");
+  const Figure f = TargetExposureHeatmapFigure("bullet", {{"gail", cells}}, o);
+  EXPECT_EQ(f.name, "target_exposure_heatmap-bullet");
+  EXPECT_NE(f.body.find("using 3:4:(5.83333):(5):10 with boxxyerror"), std::string::npos) << f.body;
+  EXPECT_NE(f.body.find("(valid(10) ? sprintf(\"%.2f/%d\", $10, $11) : \"\")"), std::string::npos) << f.body;
+  TestDir dir;
+  EXPECT_EQ(RenderFigure(f, dir.path(), GnuplotOptions()), "");
+  // A policy that never reaches p_T (PPO here) has no value anywhere: the panel stays blank and
+  // gnuplot still draws the figure.
+  std::vector<HeatmapCell> none = cells;
+  for (HeatmapCell& c : none) {
+    c.exposure_at_target = NAN;
+    c.reached_target = 0;
+  }
+  const Figure g = TargetExposureHeatmapFigure("bullet", {{"ppo", none}, {"gail", cells}}, o);
+  EXPECT_EQ(RenderFigure(g, dir.path(), GnuplotOptions()), "");
+}
+
 TEST(Heatmaps, MoreThanFourPanelsWrapIntoRowsOfFourThatKeepThePanelSize) {
   const SceneOutline o;
   const EvaluationRecord e = Eval(0.0);

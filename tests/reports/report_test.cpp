@@ -45,7 +45,8 @@ TEST(Report, WritesEveryFigureTableAndThePage) {
   }
   std::vector<std::string> figures = {"learning_curves", "exposure_heatmap-bullet",
                                       "exposure_heatmap-simbody", "grasp_heatmap-bullet",
-                                      "grasp_heatmap-simbody"};
+                                      "grasp_heatmap-simbody", "target_exposure_heatmap-bullet",
+                                      "target_exposure_heatmap-simbody"};
   for (const char* b : {"bullet", "simbody"}) {
     for (const char* a : {"ppo", "gail"}) {
       figures.push_back(std::string("policy_field-") + b + "-" + a);
@@ -63,6 +64,7 @@ TEST(Report, WritesEveryFigureTableAndThePage) {
       expected.push_back(std::string("figures/learning_curves-") + b + "-" + a + ".csv");
       expected.push_back(std::string("figures/exposure_heatmap-") + b + "-" + a + ".csv");
       expected.push_back(std::string("figures/grasp_heatmap-") + b + "-" + a + ".csv");
+      expected.push_back(std::string("figures/target_exposure_heatmap-") + b + "-" + a + ".csv");
     }
   }
   expected.push_back("figures/learning_curves.csv");
@@ -86,6 +88,19 @@ TEST(Report, WritesEveryFigureTableAndThePage) {
   for (const auto& row : ate.rows) {
     EXPECT_LE(std::stod(row[4]), std::stod(row[3]));
     EXPECT_GE(std::stod(row[5]), std::stod(row[3]));
+  }
+  // TE at p_T and the episodes that reached it: ATE = TE at p_T x their share (each success has
+  // a TE in the fake runs).
+  ASSERT_EQ(ate.columns[10], "TE at p_T");
+  ASSERT_EQ(ate.columns[11], "Episodes at p_T");
+  for (const auto& row : ate.rows) {
+    const std::string& n = row[11];
+    const int reached = std::stoi(n.substr(0, n.find(' ')));
+    const int episodes = std::stoi(n.substr(n.rfind(' ') + 1));
+    EXPECT_EQ(episodes, 49 * std::stoi(row[2])) << row[1];
+    EXPECT_NEAR(std::stod(row[8]), static_cast<double>(reached) / episodes, 5e-4) << row[1];
+    if (reached > 0) EXPECT_NEAR(std::stod(row[10]) * reached / episodes, std::stod(row[3]), 2e-3) << row[1];
+    else EXPECT_EQ(row[10], "") << row[1];
   }
   // The policy-field table: the fake PPO heads for p_T below z = 40 mm only (3 of 6 rows of the
   // closed panel), GAIL everywhere; both head for q with the gripper open.

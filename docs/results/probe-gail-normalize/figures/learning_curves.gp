@@ -7,7 +7,7 @@
 
 if (!exists("formats")) formats = "svg png pdf"
 if (!exists("out_prefix")) out_prefix = ""
-font = "Helvetica"
+font = 'Helvetica'
 do for [fmt in formats] {
   if (fmt eq "svg") {
     set terminal svg size 1440,520 font font.",12" linewidth 1.2 background "white"
@@ -18,11 +18,11 @@ do for [fmt in formats] {
       set terminal pdfcairo size 11.2in,4in font font.",9" linewidth 1
     }
   }
-  set output out_prefix."learning_curves.".fmt
+  set output out_prefix.'learning_curves.'.fmt
   reset
   set datafile separator ","
   set datafile missing ""
-  set multiplot layout 1,2 title "Normalised cumulative reward, mean and min-max over seeds"
+  set multiplot layout 1,2 title 'Normalised cumulative reward, mean and min-max over seeds'
   set xlabel "Environment steps (millions)"
   set ylabel "Normalised cumulative reward"
   set xrange [0:4]
@@ -31,18 +31,18 @@ do for [fmt in formats] {
   set grid lc rgb "#dddddd"
   set key bottom right
   set style fill transparent solid 0.25 noborder
-  set title "bullet"
+  set title 'bullet'
   unset arrow
   unset label
-  plot "learning_curves-bullet-gail.csv" skip 1 using ($1/1e6):3:4 with filledcurves fc rgb "#d95f02" notitle, \
-       "learning_curves-bullet-gail.csv" skip 1 using ($1/1e6):2 with lines lc rgb "#d95f02" lw 2 title "GAIL", \
+  plot 'learning_curves-bullet-gail.csv' skip 1 using ($1/1e6):3:4 with filledcurves fc rgb '#d95f02' notitle, \
+       'learning_curves-bullet-gail.csv' skip 1 using ($1/1e6):2 with lines lc rgb '#d95f02' lw 2 title 'GAIL', \
        -0.5 with lines dt 3 lc rgb "#777777" notitle, \
        -0.05 with lines dt 3 lc rgb "#777777" notitle
-  set title "simbody"
+  set title 'simbody'
   unset arrow
   unset label
-  plot "learning_curves-simbody-gail.csv" skip 1 using ($1/1e6):3:4 with filledcurves fc rgb "#d95f02" notitle, \
-       "learning_curves-simbody-gail.csv" skip 1 using ($1/1e6):2 with lines lc rgb "#d95f02" lw 2 title "GAIL", \
+  plot 'learning_curves-simbody-gail.csv' skip 1 using ($1/1e6):3:4 with filledcurves fc rgb '#d95f02' notitle, \
+       'learning_curves-simbody-gail.csv' skip 1 using ($1/1e6):2 with lines lc rgb '#d95f02' lw 2 title 'GAIL', \
        -0.5 with lines dt 3 lc rgb "#777777" notitle, \
        -0.05 with lines dt 3 lc rgb "#777777" notitle
   unset multiplot

@@ -66,6 +66,11 @@ FieldSlice FieldSliceOf(const SceneOutline& scene, double y_mm);
 Figure PolicyFieldFigure(const std::string& name, const std::string& title,
                          const std::string& field_csv, const FieldSlice& slice);
 
+// Like HeatmapFigure, coloured by TE at p_T: the mean TE over the seeds that reached p_T from
+// each start (blank where none did), labelled with that mean and their count.
+Figure TargetExposureHeatmapFigure(const std::string& backend,
+                                   const std::map<std::string, std::vector<HeatmapCell>, AlgoOrder>& cells,
+                                   const SceneOutline& o);
 // Like HeatmapFigure, coloured by the mean horizontal distance from the grasp to the tumour
 // (0-40 mm, bright near); cells no seed grasped from are blank.
 Figure GraspHeatmapFigure(const std::string& backend,

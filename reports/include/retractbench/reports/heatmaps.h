@@ -16,6 +16,10 @@ struct HeatmapCell {
   double tear_rate = 0;
   double grasp_rate = 0;                 // fraction of seeds that grasped from this start
   double grasp_to_tumour_mm = NAN;       // mean over the seeds that grasped; NaN if none did
+  // TE at p_T: the mean TE over the seeds whose episode reached p_T (NaN if none did), and
+  // how many did.
+  double exposure_at_target = NAN;
+  int reached_target = 0;
 };
 
 // Cells in grid order (index iy * nx + ix, x fastest). Every evaluation must have nx * ny starts.
