@@ -134,6 +134,7 @@ bool TrainOptions::IsValid(std::string* why) const {
          InRange(why, "value_loss_coef", value_loss_coef, 0.0, kMaxCoefficient) &&
          InRange<std::int64_t>(why, "checkpoint_interval", checkpoint_interval, 1, max_steps_) &&
          InRange(why, "keep_checkpoints", keep_checkpoints, 1, 1000) &&
+         InRange<std::int64_t>(why, "keep_checkpoint_every", keep_checkpoint_every, 0, max_steps_) &&
          InRange<std::int64_t>(why, "abort_after_steps", abort_after_steps, 0, max_steps_);
 }
 
@@ -247,6 +248,7 @@ TrainOptions ParseTrainOptions(const YamlMap& y, const TrainOptions& defaults, S
   o.value_loss_coef = y.Number("value_loss_coef", 0.0, kMaxCoefficient, o.value_loss_coef);
   o.checkpoint_interval = Steps(y, "checkpoint_interval", 1, o.checkpoint_interval);
   o.keep_checkpoints = y.Integer("keep_checkpoints", 1, 1000, o.keep_checkpoints);
+  o.keep_checkpoint_every = Steps(y, "keep_checkpoint_every", 0, o.keep_checkpoint_every);
   if (y.Has("seed")) o.seed = static_cast<std::uint64_t>(Steps(y, "seed", 0, 0));
   y.RejectUnknownKeys();
   if (o.batch_size > o.buffer_size)
@@ -316,6 +318,8 @@ std::string TrainOptionsToYaml(const TrainOptions& o) {
     << "\nadam_epsilon: " << o.adam_epsilon << "\nvalue_loss_coef: " << o.value_loss_coef
     << "\ncheckpoint_interval: " << o.checkpoint_interval
     << "\nkeep_checkpoints: " << o.keep_checkpoints << "\nseed: " << o.seed << "\n";
+  // Only when set, so every earlier run's config.yaml stays as it was.
+  if (o.keep_checkpoint_every > 0) s << "keep_checkpoint_every: " << o.keep_checkpoint_every << "\n";
   return s.str();
 }
 

@@ -67,8 +67,17 @@ struct LoopState {
   std::uint64_t diagnostics_csv_size = 0;
 };
 
+// The env step of a checkpoint file name "step-<12 digits>.ckpt"; -1 for any other name.
+std::int64_t CheckpointStep(const fs::path& file) {
+  const std::string stem = file.stem().string();
+  if (stem.size() != 17 || stem.rfind("step-", 0) != 0 ||
+      stem.find_first_not_of("0123456789", 5) != std::string::npos)
+    return -1;
+  return std::stoll(stem.substr(5));
+}
+
 void SaveCheckpoint(const fs::path& run_dir, const PpoTrainer& trainer, const LoopState& s,
-                    int keep) {
+                    int keep, std::int64_t keep_every) {
   CheckpointWriter w;
   trainer.Save(w);
   w.Tag("loop");
@@ -90,7 +99,18 @@ void SaveCheckpoint(const fs::path& run_dir, const PpoTrainer& trainer, const Lo
   for (const auto& e : fs::directory_iterator(dir))
     if (e.path().extension() == ".ckpt") all.push_back(e.path());
   std::sort(all.begin(), all.end());
-  for (size_t i = 0; i + keep < all.size(); ++i) fs::remove(all[i]);
+  // With keep_every, the first checkpoint of each keep_every-step bucket stays: it was the first
+  // written there and is never removed, so it is still the first in the listing.
+  std::int64_t last_bucket = -1;
+  for (size_t i = 0; i + keep < all.size(); ++i) {
+    if (keep_every > 0 && CheckpointStep(all[i]) >= 0) {
+      const std::int64_t bucket = CheckpointStep(all[i]) / keep_every;
+      const bool first = bucket != last_bucket;
+      last_bucket = bucket;
+      if (first) continue;
+    }
+    fs::remove(all[i]);
+  }
 }
 
 LoopState LoadCheckpoint(const fs::path& file, PpoTrainer& trainer, std::int64_t min_episodes_csv,
@@ -341,7 +361,7 @@ TrainResult Train(const TrainOptions& options, Environment& env, const Demonstra
         st.episodes_csv_size = episodes_csv.size();
         st.updates_csv_size = updates_csv.size();
         st.diagnostics_csv_size = diagnostics_csv.size();
-        SaveCheckpoint(run_dir, trainer, st, options.keep_checkpoints);
+        SaveCheckpoint(run_dir, trainer, st, options.keep_checkpoints, options.keep_checkpoint_every);
         timing("checkpoint");
       }
       lap = Clock::now();
@@ -366,7 +386,7 @@ TrainResult Train(const TrainOptions& options, Environment& env, const Demonstra
   st.episodes_csv_size = episodes_csv.size();
   st.updates_csv_size = updates_csv.size();
   st.diagnostics_csv_size = diagnostics_csv.size();
-  SaveCheckpoint(run_dir, trainer, st, options.keep_checkpoints);
+  SaveCheckpoint(run_dir, trainer, st, options.keep_checkpoints, options.keep_checkpoint_every);
   timing("end");
   return finish(true);
 }

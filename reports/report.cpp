@@ -293,6 +293,9 @@ ReportSummary WriteReport(const fs::path& runs_dir, const fs::path& out_dir,
   // Only a suite with variants has this table: every other report is as it was.
   const Table variants = VariantsTable(c, curves);
   if (!variants.rows.empty()) WriteTable(variants, tables);
+  // Only runs with checkpoint selection have this one.
+  const Table selection = SelectionTable(c);
+  if (!selection.rows.empty()) WriteTable(selection, tables);
 
   // index.html. No absolute paths in it: the same runs give the same page wherever they are.
   std::vector<HtmlSection> sections;
@@ -307,8 +310,9 @@ ReportSummary WriteReport(const fs::path& runs_dir, const fs::path& out_dir,
   for (const Figure& f : curve_figures) lc += FigureHtml(f, "figures/");
   for (const Figure& f : heatmaps) hm += FigureHtml(f, "figures/");
   sections.push_back({"Learning curves", lc + TableHtml(efficiency, "tables/") + TableHtml(training, "tables/")});
-  sections.push_back({"Tumour exposure", hm + TableHtml(ate, "tables/") + TableHtml(grasp, "tables/") +
-                                                TableHtml(evaluations, "tables/")});
+  sections.push_back({"Tumour exposure", hm + TableHtml(ate, "tables/") +
+                                                (selection.rows.empty() ? "" : TableHtml(selection, "tables/")) +
+                                                TableHtml(grasp, "tables/") + TableHtml(evaluations, "tables/")});
   if (!variants.rows.empty() || !variant_figures.empty()) {
     std::string v;
     for (const Figure& f : variant_figures) v += FigureHtml(f, "figures/");

@@ -97,6 +97,45 @@ Table AteTable(const Context& c) {
   return t;
 }
 
+Table SelectionTable(const Context& c) {
+  Table t;
+  t.name = "selection";
+  t.caption = "The final policy and the checkpoint chosen on the validation starts, ATE over the " +
+              std::to_string(c.outline.nx * c.outline.ny) + "-start grid on the training backend";
+  t.columns = {"Backend", "Algorithm", "Seeds", "Final policy ATE [95% CI]", "Selected checkpoint ATE [95% CI]",
+               "Difference [95% CI]", "Selected at (per seed)", "Validation ATE of the selected (per seed)"};
+  auto cell = [](const Interval& i) {
+    return FormatFixed(i.estimate, 3) + " [" + FormatFixed(i.low, 3) + ", " + FormatFixed(i.high, 3) + "]";
+  };
+  for (const auto& [backend, by_algo] : c.groups) {
+    for (const auto& [algo, runs] : by_algo) {
+      std::vector<std::vector<double>> final_ate, selected_ate;
+      std::string steps, validation;
+      for (const RunRecord* r : runs) {
+        auto f = r->evaluations.find(backend);
+        auto s = r->selected_evaluations.find(backend);
+        if (f == r->evaluations.end() || s == r->selected_evaluations.end() || !r->selected_step) continue;
+        final_ate.push_back(CountedExposures(f->second));
+        selected_ate.push_back(CountedExposures(s->second));
+        steps += (steps.empty() ? "" : ", ") + StepsCell(static_cast<double>(*r->selected_step), r->steps);
+        validation += (validation.empty() ? "" : ", ") + FormatFixed(r->selected_validation_ate, 3);
+      }
+      if (final_ate.empty()) continue;
+      const BootstrapOptions& b = c.options.bootstrap;
+      t.rows.push_back({backend, algo, std::to_string(final_ate.size()), cell(BootstrapMean(final_ate, b)),
+                        cell(BootstrapMean(selected_ate, b)),
+                        cell(BootstrapDifference(selected_ate, final_ate, b)), steps, validation});
+    }
+  }
+  t.notes = "A declared protocol beside the paper's final policy (docs/suite.md, \"Checkpoint "
+            "selection\"): every kept checkpoint of a run (one per checkpoint_every steps and the "
+            "newest) was evaluated on the validation starts, and the one with the highest "
+            "validation ATE (ties: the later) on the evaluation grid, with the final policy's "
+            "sampling seeds. ATE and intervals as in the ATE table; the difference is selected "
+            "minus final, the two resampled independently.";
+  return t;
+}
+
 Table SampleEfficiencyTable(const Context& c,
                             const Curves& curves) {
   Table t;

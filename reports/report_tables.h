@@ -46,6 +46,10 @@ Table PolicyFieldTable(const Context& c);  // empty rows when no run has policy_
 // empty rows when no run is a suite variant.
 Table VariantsTable(const Context& c, const Curves& curves);
 
+// The final policy's ATE beside that of the checkpoint chosen on the validation starts
+// (evaluation: {select: best-validation}); empty rows when no run has selected evaluations.
+Table SelectionTable(const Context& c);
+
 // Cell helpers shared by the tables: steps in millions ("1.24M") or thousands ("19.8k") for runs
 // under a million steps, "not reached" for none; the mean (NaN for no values).
 std::string StepsCell(std::optional<double> steps, std::int64_t total);

@@ -323,6 +323,28 @@ RunRecord LoadRun(const fs::path& dir, const SceneOutline& outline) {
       (validation ? run.validations : run.evaluations).emplace(named, std::move(e));
     }
   }
+  // Checkpoint selection (docs/suite.md "Checkpoint selection"), if the job ran it.
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string file = entry.path().filename().string();
+    const std::string prefix = "selected-evaluation-", suffix = ".json";
+    if (file.size() <= prefix.size() + suffix.size() || !file.starts_with(prefix) || !file.ends_with(suffix)) continue;
+    EvaluationRecord e = ReadEvaluation(entry.path(), outline);
+    const std::string named = file.substr(prefix.size(), file.size() - prefix.size() - suffix.size());
+    if (e.backend != named) {
+      throw Error(entry.path().string() + ": key 'backend': \"" + e.backend +
+                  "\" does not match the file name's \"" + named + "\"");
+    }
+    run.selected_evaluations.emplace(named, std::move(e));
+  }
+  const fs::path selection = dir / ("selection-" + run.backend + ".json");
+  if (fs::is_regular_file(selection)) {
+    const json j = LoadJsonFile(selection);
+    const JsonReader r(j, selection.string());
+    run.selected_step = std::min<std::int64_t>(r.Integer("selected_step", 0), kMaxSteps);
+    run.selected_validation_ate = r.Number("selected_validation_ate");
+    if (run.selected_validation_ate < 0 || run.selected_validation_ate > 1)
+      throw Error(selection.string() + ": key 'selected_validation_ate': expected a number in [0, 1]");
+  }
   if (fs::is_regular_file(dir / "frames" / "montage.png")) run.montage = dir / "frames" / "montage.png";
   if (fs::is_regular_file(dir / "policy_field.csv")) run.policy_field = ReadPolicyField(dir / "policy_field.csv");
   if (fs::is_regular_file(dir / "timing.csv")) ReadTiming(dir / "timing.csv", &run);

@@ -121,7 +121,10 @@ bool SuiteTaskOptions::IsValid(std::string* why) const {
 
 bool SuiteEvaluation::IsValid(std::string* why) const {
   return valid::InRange(why, "grid", nx, 1, 100) && valid::InRange(why, "grid", ny, 1, 100) &&
-         valid::InRange(why, "repetitions", repetitions, 1, 100);
+         valid::InRange(why, "repetitions", repetitions, 1, 100) &&
+         valid::InRange<std::int64_t>(why, "checkpoint_every", checkpoint_every, 1000, 1'000'000'000'000) &&
+         valid::That(why, select == CheckpointSelect::kFinal || validation, "select",
+                     "final unless validation is true (best-validation chooses on the validation starts)");
 }
 
 bool SuiteConfig::IsValid(std::string* why) const {
@@ -269,7 +272,24 @@ SuiteConfig LoadSuite(const std::filesystem::path& path) {
     s.evaluation.greedy = ev->Boolean("greedy", false);
     s.evaluation.repetitions = ev->Integer("repetitions", 1, 100, 1);
     s.evaluation.validation = ev->Boolean("validation", false);
+    const std::string select = ev->String("select", "final");
+    if (select != "final" && select != "best-validation") {
+      throw Error(ev->Where("select") + ": expected final or best-validation, got \"" + select + "\"");
+    }
+    s.evaluation.select = select == "final" ? CheckpointSelect::kFinal : CheckpointSelect::kBestValidation;
+    if (s.evaluation.select == CheckpointSelect::kBestValidation && !s.evaluation.validation) {
+      throw Error(ev->Where("select") + ": best-validation needs validation: true");
+    }
+    const double every = ev->Number("checkpoint_every", 1000, 1e12, 250000);
+    if (every != static_cast<double>(static_cast<std::int64_t>(every))) {
+      throw Error(ev->Where("checkpoint_every") + ": expected a whole number of env steps");
+    }
+    s.evaluation.checkpoint_every = static_cast<std::int64_t>(every);
     ev->RejectUnknownKeys();
+  }
+  // The checkpoints to choose among are kept by the training itself (it changes no number).
+  if (s.evaluation.select == CheckpointSelect::kBestValidation) {
+    for (SuiteAlgorithm& a : s.algorithms) a.options.keep_checkpoint_every = s.evaluation.checkpoint_every;
   }
   root.RejectUnknownKeys();
   CheckValid(s, path.string());  // every key was checked above with its line; this is the rest

@@ -1,7 +1,11 @@
 #include "retractbench/runner/job.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <functional>
 
+#include "retractbench/algorithms/policy.h"
 #include "retractbench/algorithms/train.h"
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
@@ -25,6 +29,85 @@ std::filesystem::path JobDir(const std::filesystem::path& runs_dir, const SuiteJ
 bool JobDone(const std::filesystem::path& runs_dir, const SuiteJob& job) {
   return std::filesystem::exists(JobDir(runs_dir, job) / "done.json");
 }
+
+namespace {
+
+using EvaluateFn = std::function<void(const Scene&, const std::string&, EvaluationGrid,
+                                      const std::filesystem::path&, const std::filesystem::path&,
+                                      const nlohmann::json&)>;
+
+std::string StepName(std::int64_t step) {
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "%012lld", static_cast<long long>(step));
+  return buf;
+}
+
+// evaluation: {select: best-validation} (docs/suite.md "Checkpoint selection"): every kept
+// checkpoint on the validation starts (the final one's is validation-<backend>.json; the others'
+// in selection/, same sampling seeds), the best by validation ATE (ties: the later) recorded in
+// selection-<backend>.json, then evaluated on the grid on every evaluation backend as
+// selected-evaluation-<backend>.json. Each file is skipped if it exists, so a killed job resumes.
+void SelectCheckpoint(const SuiteConfig& suite, const SuiteJob& job, const Scene& scene,
+                      const std::filesystem::path& dir, const std::vector<std::string>& on,
+                      const EvaluateFn& evaluate) {
+  namespace fs = std::filesystem;
+  const fs::path final_checkpoint = LatestCheckpoint(dir);
+  std::vector<fs::path> checkpoints;
+  for (const auto& e : fs::directory_iterator(dir / "checkpoints")) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("step-", 0) == 0 && e.path().extension() == ".ckpt") checkpoints.push_back(e.path());
+  }
+  std::sort(checkpoints.begin(), checkpoints.end());
+  Scene validation = scene;
+  validation.evaluation_grid = *scene.validation_grid;
+  nlohmann::json candidates = nlohmann::json::array();
+  fs::path best;
+  std::int64_t best_step = -1;
+  double best_ate = -1;
+  for (const fs::path& checkpoint : checkpoints) {
+    const std::int64_t step = std::stoll(checkpoint.stem().string().substr(5));
+    const bool is_final = checkpoint == final_checkpoint;
+    const fs::path file = is_final ? dir / ("validation-" + job.backend + ".json")
+                                   : dir / "selection" / ("validation-" + job.backend + "-step-" + StepName(step) + ".json");
+    evaluate(validation, job.backend, EvaluationGrid::kValidation, file, checkpoint,
+             nlohmann::json{{"checkpoint_step", step}});
+    const nlohmann::json v = nlohmann::json::parse(ReadFile(file));
+    const double ate = v.at("ate").get<double>();
+    candidates.push_back({{"step", step},
+                          {"checkpoint", checkpoint.filename().string()},
+                          {"validation_file", fs::relative(file, dir).generic_string()},
+                          {"validation_ate", ate},
+                          {"validation_success_rate", v.at("success_rate").get<double>()}});
+    if (ate >= best_ate) {  // sorted by step: a tie goes to the later checkpoint
+      best_ate = ate;
+      best_step = step;
+      best = checkpoint;
+    }
+  }
+  if (best.empty()) throw Error(dir.string() + ": no checkpoint to select from");
+  const std::int64_t final_step = std::stoll(final_checkpoint.stem().string().substr(5));
+  const nlohmann::json selection = {{"rule", "best-validation"},
+                                    {"train_backend", job.backend},
+                                    {"checkpoint_every", suite.evaluation.checkpoint_every},
+                                    {"candidates", candidates},
+                                    {"selected_step", best_step},
+                                    {"selected_checkpoint", best.filename().string()},
+                                    {"selected_validation_ate", best_ate},
+                                    {"final_step", final_step}};
+  WriteFileAtomic(dir / ("selection-" + job.backend + ".json"), selection.dump(2) + "\n");
+  for (const std::string& backend : on) {
+    const fs::path file = dir / ("selected-evaluation-" + backend + ".json");
+    if (best == final_checkpoint && !fs::exists(file)) {
+      // The final policy, already evaluated with the same seeds: the same file, marked.
+      nlohmann::json j = nlohmann::json::parse(ReadFile(dir / ("evaluation-" + backend + ".json")));
+      j["checkpoint_step"] = best_step;
+      WriteFileAtomic(file, j.dump(2) + "\n");
+    }
+    evaluate(scene, backend, EvaluationGrid::kTest, file, best, nlohmann::json{{"checkpoint_step", best_step}});
+  }
+}
+
+}  // namespace
 
 JobOutcome RunJob(const SuiteConfig& suite, const SuiteJob& job,
                   const std::filesystem::path& runs_dir) {
@@ -75,10 +158,12 @@ JobOutcome RunJob(const SuiteConfig& suite, const SuiteJob& job,
   // Evaluation: one file per backend, so a killed job redoes only what is missing.
   Renderer renderer(scene);
   // `grid_scene`'s evaluation_grid holds the starts; sampling seeds: EvaluationSeed(.., `grid`, r).
+  // `policy_path`: the run folder (its latest checkpoint, the final policy) or one checkpoint.
   auto evaluate = [&](const Scene& grid_scene, const std::string& backend, EvaluationGrid grid,
-                      const std::filesystem::path& file) {
+                      const std::filesystem::path& file, const std::filesystem::path& policy_path,
+                      const nlohmann::json& extra) {
     if (std::filesystem::exists(file)) return;
-    NetworkPolicy policy(Policy::Load(dir), suite.evaluation.greedy);
+    NetworkPolicy policy(Policy::Load(policy_path), suite.evaluation.greedy);
     RetractionTask task(grid_scene, MakeBackend(backend, grid_scene));
     task.set_exposure_function(RasterExposure(renderer));
     nlohmann::json reps = nlohmann::json::array();
@@ -95,20 +180,26 @@ JobOutcome RunJob(const SuiteConfig& suite, const SuiteJob& job,
     j["written_by"] = "suite";  // `eval` refuses to replace it without --force
     if (algo.is_variant()) j["variant"] = algo.name;
     if (!reps.empty()) j["repetitions"] = reps;
+    for (const auto& [key, value] : extra.items()) j[key] = value;
+    std::filesystem::create_directories(file.parent_path());
     WriteFileAtomic(file, j.dump(2) + "\n");
   };
+  const nlohmann::json none = nlohmann::json::object();
   // Validation first, on the training backend only: variants are chosen on it
   // (docs/experiments.md).
   if (suite.evaluation.validation) {
     Scene validation = scene;
     validation.evaluation_grid = *scene.validation_grid;
     evaluate(validation, job.backend, EvaluationGrid::kValidation,
-             dir / ("validation-" + job.backend + ".json"));
+             dir / ("validation-" + job.backend + ".json"), dir, none);
   }
   const std::vector<std::string> on =
       suite.evaluation.all_backends ? suite.backends : std::vector<std::string>{job.backend};
   for (const std::string& backend : on) {
-    evaluate(scene, backend, EvaluationGrid::kTest, dir / ("evaluation-" + backend + ".json"));
+    evaluate(scene, backend, EvaluationGrid::kTest, dir / ("evaluation-" + backend + ".json"), dir, none);
+  }
+  if (suite.evaluation.select == CheckpointSelect::kBestValidation) {
+    SelectCheckpoint(suite, job, scene, dir, on, evaluate);
   }
   // The paper's Fig. 3 for this policy, from the start the paper's figure suggests.
   if (!std::filesystem::exists(dir / "frames" / "montage.png")) {

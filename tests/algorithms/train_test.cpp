@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -97,6 +98,35 @@ TEST(Train, DefaultsGiveTheNumbersTheyAlwaysGave) {
     EXPECT_EQ(Fnv1a(ReadFile(dir / "updates.csv")), e.updates);
     EXPECT_EQ(r.final_mean_return, e.final_mean_return);
   }
+}
+
+TEST(Train, KeepCheckpointEveryKeepsTheFirstOfEachIntervalAndChangesNoNumber) {
+  const fs::path plain = Scratch("keep_plain"), kept = Scratch("keep_every");
+  CartPole env;
+  TrainOptions o = Quick(false);
+  o.keep_checkpoints = 1;
+  Train(o, env, nullptr, plain);
+  o.keep_checkpoint_every = 1000;
+  Train(o, env, nullptr, kept);
+  EXPECT_EQ(ReadFile(kept / "episodes.csv"), ReadFile(plain / "episodes.csv"));
+  EXPECT_EQ(ReadFile(kept / "updates.csv"), ReadFile(plain / "updates.csv"));
+  std::vector<long long> steps;
+  for (const auto& e : fs::directory_iterator(kept / "checkpoints"))
+    steps.push_back(std::stoll(e.path().stem().string().substr(5)));
+  std::sort(steps.begin(), steps.end());
+  // Checkpoints come every 500 steps at an episode's end: the first of [0, 1000), [1000, 2000)
+  // and [2000, 3000) stay, beside the newest (the final one at 3000).
+  ASSERT_EQ(steps.size(), 4u);
+  EXPECT_GE(steps[0], 500);
+  EXPECT_LT(steps[0], 1000);
+  EXPECT_GE(steps[1], 1000);
+  EXPECT_LT(steps[1], 1500);  // the first past 1000: the checkpoint after it came 500 steps later
+  EXPECT_GE(steps[2], 2000);
+  EXPECT_LT(steps[2], 2500);
+  EXPECT_EQ(steps[3], 3000);
+  int plain_count = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(plain / "checkpoints")) ++plain_count;
+  EXPECT_EQ(plain_count, 1);
 }
 
 class ResumeTest : public ::testing::TestWithParam<bool> {};

@@ -19,6 +19,12 @@ add_test(NAME suite_variants_run_and_resume
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(suite_variants_run_and_resume PROPERTIES TIMEOUT 600)
 
+# Checkpoint selection on the validation starts: files, the choice, unchanged training, report.
+add_test(NAME suite_select_checkpoint_on_validation
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/select_checkpoint_test.sh $<TARGET_FILE:retractbench>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(suite_select_checkpoint_on_validation PROPERTIES TIMEOUT 600)
+
 # train resumed keeps its first start_time; eval refuses to replace the suite's evaluation.
 add_test(NAME run_folder_train_resume_and_eval_overwrite
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_folder_cli_test.sh $<TARGET_FILE:retractbench>

@@ -238,6 +238,33 @@ TEST(SuiteVariants, ValidationNeedsAGridDisjointFromTheEvaluationGrid) {
             "");
 }
 
+TEST(SuiteConfig, CheckpointSelectionNeedsValidationAndKeepsCheckpointsOnly) {
+  const std::string v = WithVariants("  ppo-x: {algorithm: ppo, overrides: {normalize: true}}\n", true);
+  const SuiteConfig plain = LoadText(v);
+  EXPECT_EQ(plain.evaluation.select, CheckpointSelect::kFinal);
+  const SuiteConfig s =
+      LoadText(Edit(v, "  validation: true", "  validation: true\n  select: best-validation\n  checkpoint_every: 100000"));
+  EXPECT_EQ(s.evaluation.select, CheckpointSelect::kBestValidation);
+  EXPECT_EQ(s.evaluation.checkpoint_every, 100000);
+  ASSERT_EQ(s.algorithms.size(), plain.algorithms.size());
+  for (size_t i = 0; i < s.algorithms.size(); ++i) {
+    // Every job keeps its checkpoints; nothing else of the training changes.
+    EXPECT_EQ(s.algorithms[i].options.keep_checkpoint_every, 100000) << s.algorithms[i].name;
+    TrainOptions o = s.algorithms[i].options;
+    o.keep_checkpoint_every = 0;
+    EXPECT_EQ(TrainOptionsToYaml(o), TrainOptionsToYaml(plain.algorithms[i].options));
+  }
+  EXPECT_NE(ErrorOf(Edit(Quick(), "  repetitions: 1", "  repetitions: 1\n  select: best-validation"))
+                .find("best-validation needs validation: true"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Edit(v, "  validation: true", "  validation: true\n  select: best"))
+                .find("expected final or best-validation"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Edit(v, "  validation: true", "  validation: true\n  checkpoint_every: 12.5"))
+                .find("checkpoint_every"),
+            std::string::npos);
+}
+
 TEST(SuiteVariants, ScreenPresetIsOneBackendThreeSeedsWithValidation) {
   const SuiteConfig s = LoadSuite(SuitePath("screen"));
   EXPECT_EQ(s.backends, (std::vector<std::string>{"bullet"}));

@@ -100,6 +100,10 @@ struct TrainOptions {
   std::uint64_t seed = 0;                    // of the trainer's RNG (environment resets included)
   std::int64_t checkpoint_interval = 50000;  // [env steps]; taken at the next episode end
   int keep_checkpoints = 3;                  // newest checkpoints kept on disk, [1, 1000]
+  // Also keep, for good, the first checkpoint at or past each multiple of this many env steps
+  // (e.g. 250000: those near 0.05M, 0.25M, 0.5M, ...), for choosing among them afterwards
+  // (the suite's evaluation: {select: best-validation}). 0 = off. No effect on training.
+  std::int64_t keep_checkpoint_every = 0;
   // Testing aid: stop abruptly (no final checkpoint, as if killed) after this many env steps
   // of the whole run. 0 = never.
   std::int64_t abort_after_steps = 0;

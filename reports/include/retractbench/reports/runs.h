@@ -103,6 +103,12 @@ struct RunRecord {
   std::vector<UpdateRecord> updates;
   std::map<std::string, EvaluationRecord> evaluations;  // by evaluation backend
   std::map<std::string, EvaluationRecord> validations;  // validation-<backend>.json, if any
+  // evaluation: {select: best-validation}: the grid evaluation of the checkpoint chosen on the
+  // validation starts (selected-evaluation-<backend>.json), by evaluation backend, and from
+  // selection-<training backend>.json its step and validation ATE.
+  std::map<std::string, EvaluationRecord> selected_evaluations;
+  std::optional<std::int64_t> selected_step;
+  double selected_validation_ate = 0;
   std::optional<std::filesystem::path> montage;         // frames/montage.png if present
   std::optional<PolicyFieldRecord> policy_field;        // policy_field.csv if present
   // From timing.csv if present: wall seconds and steps of training between each session's start

@@ -37,6 +37,10 @@ struct SuiteAlgorithm {
   bool is_variant() const { return name != algorithm; }
 };
 
+// Which policy of a training the suite evaluates on the grid: the last (the paper's "final
+// policy"), or in addition the kept checkpoint that scores best on the validation starts.
+enum class CheckpointSelect { kFinal, kBestValidation };
+
 struct SuiteEvaluation {
   int nx = 7, ny = 7;         // start grid over the scene's evaluation area
   bool all_backends = true;   // evaluate on every backend (the transfer matrix), else training only
@@ -45,6 +49,12 @@ struct SuiteEvaluation {
   // Also evaluate every policy on the scene's validation_grid, on its training backend
   // (validation-<backend>.json), to choose variants without the evaluation grid.
   bool validation = false;
+  // select: final | best-validation. best-validation needs validation: every job keeps a
+  // checkpoint per `checkpoint_every` env steps (TrainOptions::keep_checkpoint_every), evaluates
+  // each on the validation starts, and evaluates the best one on the grid beside the final one
+  // (docs/suite.md "Checkpoint selection").
+  CheckpointSelect select = CheckpointSelect::kFinal;
+  std::int64_t checkpoint_every = 250000;  // [env steps], [1000, 1e12]; with best-validation
 
   bool IsValid(std::string* why) const;
 };
