@@ -3,6 +3,7 @@
 #include <Eigen/QR>
 #include <cmath>
 
+#include "products.h"
 #include "retractbench/common/error.h"
 
 namespace rb {
@@ -160,7 +161,7 @@ const MatrixXd& Mlp::Forward(const MatrixXd& x, Cache& cache) const {
   cache.sig.resize(n);
   cache.h[0] = x;
   for (size_t k = 0; k < n; ++k) {
-    cache.z[k].noalias() = W(k) * cache.h[k];
+    Product(k, cache.h[k], cache.z[k]);
     if (layers_[k].bias) cache.z[k].colwise() += b(k);
     Apply(layers_[k].activation, cache.z[k], cache.h[k + 1], cache.sig[k]);
   }
@@ -192,12 +193,12 @@ void Mlp::BackwardImpl(const Cache& cache, const MatrixXd* dy, const std::vector
       dz = MatrixXd::Zero(cache.z[k].rows(), cache.z[k].cols());
     }
     if (z_bar != nullptr) dz += (*z_bar)[k];
-    Eigen::Map<MatrixXd> gw(grad.data() + offset_[k], l.out, l.in);
-    gw.noalias() += dz * cache.h[k].transpose();
+    AddOuter(k, dz, cache.h[k], grad);
     if (l.bias)
       grad.segment(offset_[k] + Eigen::Index(l.in) * l.out, l.out) += dz.rowwise().sum();
     if (k > 0 || dx != nullptr) {
-      MatrixXd next = W(k).transpose() * dz;
+      MatrixXd next;
+      TransposedProduct(k, dz, next);
       if (k > 0) h_bar = std::move(next);
       else *dx = std::move(next);
     }
@@ -216,7 +217,7 @@ MatrixXd Mlp::InputGradient(const Cache& cache, InputGradCache& ig) const {
   for (size_t k = n; k-- > 0;) {
     ig.u[k] = (Derivative(layers_[k].activation, cache.z[k], cache.h[k + 1], cache.sig[k]) * ig.v[k + 1].array())
                   .matrix();
-    ig.v[k].noalias() = W(k).transpose() * ig.u[k];
+    TransposedProduct(k, ig.u[k], ig.v[k]);
   }
   return ig.v[0];
 }
@@ -233,9 +234,9 @@ void Mlp::BackwardInputGradient(const Cache& cache, const InputGradCache& ig, co
   MatrixXd v_bar = g_bar;
   for (size_t k = 0; k < n; ++k) {
     const LayerSpec& l = layers_[k];
-    Eigen::Map<MatrixXd> gw(grad.data() + offset_[k], l.out, l.in);
-    gw.noalias() += ig.u[k] * v_bar.transpose();
-    const MatrixXd u_bar = W(k) * v_bar;
+    AddOuter(k, ig.u[k], v_bar, grad);
+    MatrixXd u_bar;
+    Product(k, v_bar, u_bar);
     z_bar[k] = (SecondDerivative(l.activation, cache.z[k], cache.h[k + 1], cache.sig[k]) *
                 ig.v[k + 1].array() * u_bar.array())
                    .matrix();
@@ -243,6 +244,40 @@ void Mlp::BackwardInputGradient(const Cache& cache, const InputGradCache& ig, co
       v_bar = (Derivative(l.activation, cache.z[k], cache.h[k + 1], cache.sig[k]) * u_bar.array()).matrix();
   }
   BackwardImpl(cache, nullptr, &z_bar, grad, nullptr);
+}
+
+// The batch products, through products.h where it applies (the same bits), else Eigen's.
+void Mlp::Product(size_t k, const MatrixXd& x, MatrixXd& out) const {
+  const LayerSpec& l = layers_[k];
+  if (!products::Fast(l.out, x.cols(), l.in, fast_products_)) {
+    out.noalias() = W(k) * x;
+    return;
+  }
+  out.resize(l.out, x.cols());
+  products::Multiply(params_.data() + offset_[k], l.out, l.out, x.data(), 1, l.in, l.in, x.cols(),
+                     out.data(), l.out, false);
+}
+
+void Mlp::TransposedProduct(size_t k, const MatrixXd& y, MatrixXd& out) const {
+  const LayerSpec& l = layers_[k];
+  if (!products::Fast(l.in, y.cols(), l.out, fast_products_)) {
+    out.noalias() = W(k).transpose() * y;
+    return;
+  }
+  const MatrixXd wt = W(k).transpose();  // the kernel reads columns: W^T's, contiguous
+  out.resize(l.in, y.cols());
+  products::Multiply(wt.data(), l.in, l.in, y.data(), 1, l.out, l.out, y.cols(), out.data(), l.in, false);
+}
+
+void Mlp::AddOuter(size_t k, const MatrixXd& a, const MatrixXd& b, Eigen::VectorXd& grad) const {
+  const LayerSpec& l = layers_[k];
+  Eigen::Map<MatrixXd> gw(grad.data() + offset_[k], l.out, l.in);
+  if (!products::Fast(l.out, l.in, a.cols(), fast_products_)) {
+    gw.noalias() += a * b.transpose();
+    return;
+  }
+  // B = b^T: B(p, j) = b(j, p) = b[j + p * in].
+  products::Multiply(a.data(), l.out, l.out, b.data(), l.in, 1, a.cols(), l.in, gw.data(), l.out, true);
 }
 
 Normalizer::Normalizer(int size)

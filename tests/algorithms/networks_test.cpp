@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <tuple>
+
 #include "fd.h"
 #include "retractbench/algorithms/adam.h"
 #include "retractbench/algorithms/networks.h"
@@ -94,6 +97,48 @@ INSTANTIATE_TEST_SUITE_P(All, ActivationTest,
                                            Activation::kRelu, Activation::kIdentity,
                                            Activation::kSigmoid),
                          [](const auto& info) { return ActivationName(info.param); });
+
+bool SameBits(const MatrixXd& a, const MatrixXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+}
+
+// The AVX2 batch products (algorithms/products.h) give Eigen's bits in every pass, at the
+// training shapes (12 -> 128 -> 128 -> 9 actor, -> 1 sigmoid discriminator, minibatch 1024,
+// the diagnostics' whole buffer 10,250) and at ragged ones (columns not a multiple of 4, rows
+// not of 8). Without AVX2 both sides are Eigen's and the test holds trivially.
+TEST(Networks, FastProductsGiveEigensBitsInEveryPass) {
+  for (const auto& [in, hidden, out, batch, act] :
+       {std::tuple{12, 128, 9, 1024, Activation::kIdentity}, std::tuple{12, 128, 1, 1024, Activation::kSigmoid},
+        std::tuple{12, 128, 2, 10250, Activation::kIdentity}, std::tuple{40, 72, 13, 1027, Activation::kSigmoid}}) {
+    SCOPED_TRACE("in " + std::to_string(in) + " hidden " + std::to_string(hidden) + " out " +
+                 std::to_string(out) + " batch " + std::to_string(batch));
+    Rng rng(11);
+    Mlp fast(MlpSpec(in, hidden, 2, out, Activation::kSwish, Init::kVarianceScaling, 1.0,
+                     Init::kGlorotUniform, 1.0, true, act));
+    fast.Initialize(rng);
+    Mlp eigen = fast;
+    eigen.set_fast_products(false);
+    const MatrixXd x = RandomMatrix(in, batch, rng), dy = RandomMatrix(out, batch, rng);
+    Mlp::Cache cf, ce;
+    ASSERT_TRUE(SameBits(fast.Forward(x, cf), eigen.Forward(x, ce)));
+    VectorXd gf = VectorXd::Zero(fast.num_params()), ge = gf;
+    MatrixXd dxf, dxe;
+    fast.Backward(cf, dy, gf, &dxf);
+    eigen.Backward(ce, dy, ge, &dxe);
+    EXPECT_TRUE(SameBits(gf, ge));
+    EXPECT_TRUE(SameBits(dxf, dxe));
+    if (out == 1) {
+      Mlp::InputGradCache igf, ige;
+      const MatrixXd g = fast.InputGradient(cf, igf);
+      ASSERT_TRUE(SameBits(g, eigen.InputGradient(ce, ige)));
+      const MatrixXd g_bar = RandomMatrix(in, batch, rng);
+      fast.BackwardInputGradient(cf, igf, g_bar, gf);
+      eigen.BackwardInputGradient(ce, ige, g_bar, ge);
+      EXPECT_TRUE(SameBits(gf, ge));
+    }
+  }
+}
 
 TEST(Networks, VarianceScalingInitHasTheRightSpread) {
   Rng rng(3);

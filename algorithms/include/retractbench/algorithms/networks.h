@@ -64,6 +64,9 @@ class Mlp {
   int input_size() const { return layers_.front().in; }
   int output_size() const { return layers_.back().out; }
   const std::vector<LayerSpec>& layers() const { return layers_; }
+  // Batch products through the AVX2 kernel where it applies (products.h), the same bits as
+  // Eigen's; false: Eigen's everywhere (for the tests that compare the two).
+  void set_fast_products(bool fast) { fast_products_ = fast; }
   Eigen::VectorXd& params() { return params_; }
   const Eigen::VectorXd& params() const { return params_; }
   Eigen::Index num_params() const { return params_.size(); }
@@ -93,8 +96,14 @@ class Mlp {
                     const std::vector<Eigen::MatrixXd>* z_bar, Eigen::VectorXd& grad,
                     Eigen::MatrixXd* dx) const;
 
+  // out = W_k x, out = W_k^T y, grad's W_k += a b^T.
+  void Product(size_t k, const Eigen::MatrixXd& x, Eigen::MatrixXd& out) const;
+  void TransposedProduct(size_t k, const Eigen::MatrixXd& y, Eigen::MatrixXd& out) const;
+  void AddOuter(size_t k, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::VectorXd& grad) const;
+
   std::vector<LayerSpec> layers_;
   std::vector<Eigen::Index> offset_;  // start of W_k in params_; b_k follows it
+  bool fast_products_ = true;
   Eigen::VectorXd params_;
 };
 
