@@ -18,9 +18,18 @@ variants:
   # The critic's scale: both reward strengths divided by 10 (the same 1:4 ratio), so returns
   # are ten times smaller and PPO's value clip (epsilon, absolute) is loose relative to them.
   gail-strength-0_1x: {algorithm: gail, overrides: {reward_signals: {extrinsic: {strength: 0.02}, gail: {strength: 0.08}}}}
+  # The reward's shape: the logit log D - log(1 - D), which is negative where the discriminator
+  # sees the policy, instead of ML-Agents' -log(1 - D) >= 0.
+  gail-logit: {algorithm: gail, overrides: {reward_signals: {gail: {reward: logit}}}}
+  # The discriminator's constraint: a zero-centred gradient penalty instead of the one-centred.
+  gail-gp-zero: {algorithm: gail, overrides: {reward_signals: {gail: {gradient_penalty_mode: zero-centred}}}}
 evaluation:
   grid: [7, 7]
   backends: training
   greedy: false
   repetitions: 1
   validation: true
+  # Beside the paper's final policy, the checkpoint that scores best on the validation starts
+  # (a declared protocol, docs/suite.md "Checkpoint selection"), for every GAIL job.
+  select: best-validation
+  checkpoint_every: 250000
