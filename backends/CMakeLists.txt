@@ -43,7 +43,7 @@ set_source_files_properties(bullet/substep_loops.cpp PROPERTIES
 # under `#ifndef NDEBUG`. With NDEBUG our inline copies of State internals get a different layout
 # from the library's and realizeTopology() crashes (checked: nm shows the library exports the
 # debug-only CacheEntryInfo::recordPrerequisiteVersions).
-add_library(rb_backend_simbody OBJECT simbody/simbody_tissue.cpp)
+add_library(rb_backend_simbody OBJECT simbody/simbody_tissue.cpp simbody/simbody_elements.cpp)
 set_target_properties(rb_backend_simbody PROPERTIES CXX_STANDARD 17 POSITION_INDEPENDENT_CODE ON)
 target_compile_options(rb_backend_simbody PRIVATE -UNDEBUG)
 target_include_directories(rb_backend_simbody PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include

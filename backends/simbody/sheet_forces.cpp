@@ -14,7 +14,6 @@ namespace rb {
 
 namespace {
 
-constexpr double kGravity = 9.81;          // m/s^2, along -z
 constexpr double kMaxContactDepth = 10e-3;  // m: the contact push saturates beyond this depth
 constexpr double kYieldStrain = 2.0;        // link tension stops growing beyond this strain
 // The hinge normal's fade (sheet_elasticity.cpp, kNormalFade = 0.5): |n| = |m| / len with
@@ -41,7 +40,7 @@ bool SheetForceOptions::IsValid(std::string* why) const {
   const std::pair<const char*, double> fields[] = {
       {"stretch_stiffness", stretch_stiffness}, {"shear_stiffness", shear_stiffness},
       {"bend_stiffness", bend_stiffness},       {"link_damping", link_damping},
-      {"plate_bending", plate_bending},         {"mass_damping", mass_damping},
+      {"plate_bending", plate_bending},
       {"contact_stiffness", contact_stiffness}, {"contact_damping", contact_damping},
       {"friction", friction},                   {"slip_speed", slip_speed},
       {"contact_offset", contact_offset},       {"max_friction_rate", max_friction_rate}};
@@ -64,15 +63,12 @@ SheetForces::SheetForces(const FlapLattice& L, const Scene& scene, const SheetFo
   }
   index_.assign(n, -1);
   pinned_ = L.is_pinned;
-  driven_ = pinned_;
   mass_ = L.mass;
   const double max_mass = *std::max_element(L.mass.begin(), L.mass.end());
   area_.resize(n);
-  z_ref_.resize(n);
   fixed_ = L.draped;
   for (int i = 0; i < n; ++i) {
     area_[i] = L.mass[i] / max_mass;
-    z_ref_[i] = L.draped[i].z();
   }
 
   // Links: one class per padded offset; a border link carries half a cell's width of material,
@@ -430,7 +426,7 @@ double SheetForces::Contact(int node, const Eigen::Vector3d& x, const Eigen::Vec
   return energy;
 }
 
-void SheetForces::AddForces(const double* q, const double* u, double* out) const {
+void SheetForces::AddElasticForces(const double* q, const double* u, double* out) const {
   Gather(q, u);
   if (bending_) HingeTerms();
   const int links = int(links_.size());
@@ -438,21 +434,32 @@ void SheetForces::AddForces(const double* q, const double* u, double* out) const
   SumForces(links);
   FoldGhosts(f_);
   for (size_t i = 0; i < index_.size(); ++i) {
-    if (driven_[i]) continue;
+    const int k = index_[i];
+    if (k < 0) continue;
     const int p = padded_[i];
-    const Eigen::Vector3d x(x_[0][p], x_[1][p], x_[2][p]);
-    const Eigen::Vector3d v(v_[0][p], v_[1][p], v_[2][p]);
-    Eigen::Vector3d f = Eigen::Vector3d(f_[0][p], f_[1][p], f_[2][p]) - o_.mass_damping * mass_[i] * v;
-    f.z() -= mass_[i] * kGravity;
+    double* o = out + k;
+    o[0] += f_[0][p];
+    o[1] += f_[1][p];
+    o[2] += f_[2][p];
+  }
+}
+
+void SheetForces::AddContactForces(const double* q, const double* u, double* out) const {
+  for (size_t i = 0; i < index_.size(); ++i) {
+    const int k = index_[i];
+    if (k < 0) continue;
+    const Eigen::Vector3d x(q[k], q[k + 1], q[k + 2]);
+    const Eigen::Vector3d v = u ? Eigen::Vector3d(u[k], u[k + 1], u[k + 2]) : Eigen::Vector3d::Zero();
+    Eigen::Vector3d f = Eigen::Vector3d::Zero();
     Contact(int(i), x, v, &f);
-    double* o = out + index_[i];
+    double* o = out + k;
     o[0] += f.x();
     o[1] += f.y();
     o[2] += f.z();
   }
 }
 
-double SheetForces::PotentialEnergy(const double* q) const {
+double SheetForces::ElasticEnergy(const double* q) const {
   const int begin = begin_, end = end_;
   Gather(q, nullptr);
   double e = 0;
@@ -488,15 +495,16 @@ double SheetForces::PotentialEnergy(const double* q) const {
       }
     }
   }
+  return e;
+}
+
+double SheetForces::ContactEnergy(const double* q) const {
+  double e = 0;
   Eigen::Vector3d unused = Eigen::Vector3d::Zero();
   for (size_t i = 0; i < index_.size(); ++i) {
-    if (driven_[i]) continue;
-    const int p = padded_[i];
-    const Eigen::Vector3d x(x_[0][p], x_[1][p], x_[2][p]);
-    // Height relative to the draped guess: the same gradient, but energies near rest stay small
-    // so the minimiser's line search can resolve the tiny differences it compares.
-    e += mass_[i] * kGravity * (x.z() - z_ref_[i]);
-    e += Contact(int(i), x, Eigen::Vector3d::Zero(), &unused);
+    const int k = index_[i];
+    if (k < 0) continue;
+    e += Contact(int(i), Eigen::Vector3d(q[k], q[k + 1], q[k + 2]), Eigen::Vector3d::Zero(), &unused);
   }
   return e;
 }
@@ -533,7 +541,7 @@ double SheetForces::MaxOmegaSquaredBound() const {
   return w2;
 }
 
-double SheetForces::MaxDampingRate() const {
+double SheetForces::MaxDampingRate(double mass_damping) const {
   const int begin = begin_, end = end_;
   const int total = int(x_[0].size());
   std::vector<double> c_sum(total, 0.0);
@@ -548,7 +556,7 @@ double SheetForces::MaxDampingRate() const {
     if (pinned_[i]) continue;
     // Friction adds at most max_friction_rate (see Contact) on top of the linear dampers.
     gamma = std::max(gamma, (c_sum[padded_[i]] + o_.contact_damping * area_[i]) / mass_[i] +
-                                o_.mass_damping + o_.max_friction_rate);
+                                mass_damping + o_.max_friction_rate);
   }
   return gamma;
 }

@@ -1,9 +1,10 @@
 #pragma once
-// The forces of the Simbody backend's flap, for all nodes at once: membrane springs with link
-// damping, plate bending (sheet_elasticity.h), mass damping, gravity and the kidney/tumour
-// penalty contact with regularised friction. simbody_tissue.cpp applies them to the Simbody
-// particles through a ForceSubsystem; this file knows nothing of Simbody (it is compiled with
-// the project's flags, not the Simbody object's).
+// The lattice forces of the Simbody backend's flap, for all nodes at once: membrane springs with
+// link damping and plate bending (sheet_elasticity.h), and the kidney/tumour penalty contact with
+// regularised friction. simbody_elements.cpp wraps each group in a Simbody Force::Custom, which
+// Simbody's GeneralForceSubsystem realises (gravity and mass damping are Simbody's own elements);
+// this file knows nothing of Simbody (it is compiled with the project's flags, not the Simbody
+// object's).
 //
 // Why a padded grid: the lattice is regular, so every link class (x, y, the two diagonals,
 // two-hop x and y) and every hinge direction is a fixed offset in a node array. Positions,
@@ -29,7 +30,6 @@ struct SheetForceOptions {
   double bend_stiffness = 0;     // N/m, two-hop link (border links get half)
   double link_damping = 0;       // N*s/m, along structural and shear links
   double plate_bending = 0;      // N*m, flexural rigidity D of the hinges
-  double mass_damping = 0;       // 1/s
   double contact_stiffness = 0;  // N/m per full cell of area
   double contact_damping = 0;    // N*s/m per full cell of area
   double friction = 0;           // 1, Coulomb coefficient
@@ -48,19 +48,20 @@ class SheetForces {
   // Generalised coordinates: free node i has position q[index[i]..+2] and velocity
   // u[index[i]..+2]; index[i] < 0 for a pinned node, which sits at its draped position.
   void SetIndex(const std::vector<int>& index);
-  // Driven (pinned or grasped) nodes get no force.
-  void SetDriven(const std::vector<char>& driven) { driven_ = driven; }
-
-  // Adds every free, undriven node's force (N) to f at its index. u may be null (velocities 0).
-  void AddForces(const double* q, const double* u, double* f) const;
-  // The potential energy (J): springs, bending, gravity relative to the draped heights, contact.
-  double PotentialEnergy(const double* q) const;
+  // Add every free node's force (N) to f at its index: the membrane's and bending's, or the
+  // kidney's and tumour's. u may be null (velocities 0).
+  void AddElasticForces(const double* q, const double* u, double* f) const;
+  void AddContactForces(const double* q, const double* u, double* f) const;
+  // Their potential energies (J): springs and bending; contact.
+  double ElasticEnergy(const double* q) const;
+  double ContactEnergy(const double* q) const;
 
   // Stability bound of semi-explicit Euler, h < 2 / omega_max: an upper bound on omega_max^2
   // (1/s^2) over every state, see the definition.
   double MaxOmegaSquaredBound() const;
-  // Largest damping rate (1/s) of a node: link, contact and mass damping plus the friction cap.
-  double MaxDampingRate() const;
+  // Largest damping rate (1/s) of a node: link and contact damping, the friction cap and
+  // `mass_damping` (1/s, applied by the backend's own damper elements).
+  double MaxDampingRate(double mass_damping) const;
 
  private:
   struct LinkClass {
@@ -80,8 +81,8 @@ class SheetForces {
   int begin_ = 0, end_ = 0;      // padded range of the lattice's rows (ghost columns included)
   std::vector<int> padded_;      // node -> padded index
   std::vector<int> index_;       // node -> q index, -1 pinned
-  std::vector<char> pinned_, driven_;
-  std::vector<double> mass_, area_, z_ref_;  // per node
+  std::vector<char> pinned_;
+  std::vector<double> mass_, area_;  // per node
   std::vector<Eigen::Vector3d> fixed_;       // per node: the draped position (pinned nodes)
   std::vector<LinkClass> links_;
   // Hinges by direction (x, y, diagonal, anti-diagonal), per padded index of the middle node.

@@ -1,11 +1,13 @@
 #pragma once
-// The Simbody backend: the shared FlapLattice as point masses, one MobilizedBody::Translation per
-// free node directly on Ground (Simbody's fast lone-particle path), the attachment-edge nodes as
-// Ground stations, and every spring, damper, gravity and the kidney/tumour penalty contact in one
-// Simbody ForceSubsystem (the forces themselves in sheet_forces.h). The rest
-// shape comes from LocalEnergyMinimizer followed by a short dynamic check. Grasped nodes are
-// driven kinematically: the force subsystem leaves them out and each environment step sets their
-// velocity so that they travel in a straight line to tip + offset (docs/backends.md).
+// The Simbody backend: Simbody steps the flap. Each free lattice node is a Simbody body on a
+// MobilizedBody::Translation directly on Ground (Simbody's lone-particle path), each pinned node a
+// MobilizedBody::Weld to Ground. A Simbody integrator (fixed-step SemiExplicitEulerIntegrator by
+// default; SemiExplicitEuler2 or RungeKuttaMerson by parameter) advances the State, and every
+// force is an element of Simbody's GeneralForceSubsystem: Force::Gravity, one
+// Force::MobilityLinearDamper per mobility (mass damping), and two Force::Custom elements for the
+// lattice's membrane and bending (sheet_forces.h) and the kidney/tumour contact. A grasped node's
+// mobilizer follows the tip through a prescribed Motion. The rest shape comes from Simbody's
+// LocalEnergyMinimizer and a short dynamic check (docs/backends.md).
 #include <memory>
 
 #include "retractbench/backends/tissue.h"

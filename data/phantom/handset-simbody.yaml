@@ -11,7 +11,7 @@ parameters:
   bend_stiffness: 0           # N/m, two-hop links (off: plate_bending replaces them)
   plate_bending: 2.0e-4       # N*m
   link_damping: 0.001         # N*s/m
-  mass_damping: 5             # 1/s
+  global_damping: 1.0e-4   # N*s/m, Simbody GlobalDamper on every node
   contact_stiffness: 60       # N/m, per full cell of area
   contact_damping: 0.01       # N*s/m, per full cell of area
   friction: 0.5               # 1
@@ -21,7 +21,7 @@ parameters:
   nodes_y: 21
   step_s: 0.0041666667        # s (1/240, as Bullet)
   substeps: 18               
-  integrator: 0               # semi-explicit Euler, udot = F/m, forces without realising Simbody stages
-  accuracy: 0.01
+  integrator: 0    # SimTK::SemiExplicitEulerIntegrator, fixed step step_s / substeps
+  accuracy: 0.001
   settle_tolerance: 1.0e-6
   settle_max_s: 1             # s

@@ -45,7 +45,6 @@ class SheetForcesTest : public ::testing::Test {
     o.bend_stiffness = 3;
     o.link_damping = 0.002;
     o.plate_bending = 1e-4;
-    o.mass_damping = 5;
     o.friction = 0.8;
     o.slip_speed = 5e-3;
     o.contact_offset = 1.5e-3;
@@ -60,14 +59,14 @@ class SheetForcesTest : public ::testing::Test {
   std::vector<Eigen::Vector3d> x_, v_;
 };
 
-// With contact off, every free node's force is the springs' (elastic and damping, border links
-// at half), the hinges' (AddBendingForces), mass damping and gravity, evaluated link by link.
+// The elastic forces are the springs' (elastic and damping, border links at half) and the
+// hinges' (AddBendingForces), evaluated link by link.
 TEST_F(SheetForcesTest, EqualTheDirectPerLinkAndPerHingeSum) {
   const SheetForceOptions o = Options();
   SheetForces forces(L_, scene_, o);
   forces.SetIndex(index_);
   std::vector<double> f(q_.size(), 0.0);
-  forces.AddForces(q_.data(), u_.data(), f.data());
+  forces.AddElasticForces(q_.data(), u_.data(), f.data());
 
   std::vector<Eigen::Vector3d> ref(L_.size(), Eigen::Vector3d::Zero());
   AddBendingForces(MakeBendingHinges(L_), o.plate_bending, x_, &ref);
@@ -85,7 +84,6 @@ TEST_F(SheetForcesTest, EqualTheDirectPerLinkAndPerHingeSum) {
   springs(L_.bend, o.bend_stiffness, 0);
   double scale = 0;
   for (int i = 0; i < L_.size(); ++i) {
-    ref[i] -= o.mass_damping * L_.mass[i] * v_[i] + Eigen::Vector3d(0, 0, L_.mass[i] * 9.81);
     if (index_[i] >= 0) scale = std::max(scale, ref[i].norm());
   }
   ASSERT_GT(scale, 0);
@@ -96,21 +94,27 @@ TEST_F(SheetForcesTest, EqualTheDirectPerLinkAndPerHingeSum) {
   }
 }
 
-// At zero velocity (no damping, no friction) the force is minus the gradient of the potential
-// energy, contact included, and driven nodes get none.
-TEST_F(SheetForcesTest, AreMinusTheGradientOfThePotentialAndSkipDrivenNodes) {
+// At zero velocity (no damping, no friction) each group's force is minus the gradient of its
+// potential energy.
+TEST_F(SheetForcesTest, AreMinusTheGradientOfThePotential) {
   SheetForceOptions o = Options();
   o.contact_stiffness = 60;
   o.contact_damping = 0.01;
   SheetForces forces(L_, scene_, o);
   forces.SetIndex(index_);
-  std::vector<char> driven(L_.is_pinned.begin(), L_.is_pinned.end());
-  const int grasped = L_.Index(6, 4);
-  driven[grasped] = 1;
-  forces.SetDriven(driven);
   std::vector<double> f(q_.size(), 0.0);
-  forces.AddForces(q_.data(), nullptr, f.data());
-  for (int j = 0; j < 3; ++j) EXPECT_EQ(f[index_[grasped] + j], 0.0);
+  forces.AddElasticForces(q_.data(), nullptr, f.data());
+  std::vector<double> contact(q_.size(), 0.0);
+  forces.AddContactForces(q_.data(), nullptr, contact.data());
+  double touching = 0;
+  for (size_t k = 0; k < f.size(); ++k) {
+    touching = std::max(touching, std::abs(contact[k]));
+    f[k] += contact[k];
+  }
+  ASSERT_GT(touching, 0) << "the test shape should touch kidney or tumour";
+  auto energy = [&](const std::vector<double>& q) {
+    return forces.ElasticEnergy(q.data()) + forces.ContactEnergy(q.data());
+  };
   double scale = 0;
   for (double fi : f) scale = std::max(scale, std::abs(fi));
   const double h = 1e-8;
@@ -119,7 +123,7 @@ TEST_F(SheetForcesTest, AreMinusTheGradientOfThePotentialAndSkipDrivenNodes) {
       std::vector<double> qp = q_, qm = q_;
       qp[index_[node] + j] += h;
       qm[index_[node] + j] -= h;
-      const double fd = -(forces.PotentialEnergy(qp.data()) - forces.PotentialEnergy(qm.data())) / (2 * h);
+      const double fd = -(energy(qp) - energy(qm)) / (2 * h);
       EXPECT_NEAR(f[index_[node] + j], fd, 1e-6 * scale + 1e-5 * std::abs(fd))
           << "node " << node << " axis " << j;
     }

@@ -7,7 +7,7 @@ parameters:
   bend_stiffness: 0    # N/m, [0, 1000]: spring constant of the two-hop bending links (chord-length links: cloth-like, off by default; plate_bending replaces them); border links get half
   plate_bending: 6.509318057680428e-05    # N*m, [0, 0.01], calibrated: flexural rigidity D of the plate-bending hinges (sheet_elasticity.h)
   link_damping: 0.001    # N*s/m, [0, 0.05]: damper along structural and shear links, on their relative speed
-  mass_damping: 5    # 1/s, [0, 100]: damping force per node = -mass_damping * mass * velocity (air/viscous drag)
+  global_damping: 1.0e-4   # N*s/m, Simbody GlobalDamper on every node
   contact_stiffness: 60    # N/m, [1, 10000]: penalty stiffness against kidney and tumour of a node with a full cell of area (border nodes get their area's share)
   contact_damping: 0.01    # N*s/m, [0, 0.5]: normal damper while in contact, per full cell (only pushes, never pulls)
   friction: 1.3159095074775846    # 1, [0, 1.5], calibrated: Coulomb friction coefficient against kidney and tumour (regularised)
@@ -17,7 +17,7 @@ parameters:
   nodes_y: 21    # 1, [5, 101]: lattice nodes along the flap's y extent
   step_s: 0.0041666667    # s, [0.001, 0.1]: simulated time per environment step
   substeps: 11    # 1, [1, 400]: integration steps per environment step (fixed-step integrators)
-  integrator: 0    # 1, [0, 4]: 0: semi-explicit Euler, udot = F/m with F evaluated by the force subsystem on the State's q and u, no realisation (fastest; the same bits as 4); 1: semi-explicit Euler, udot from realize(Acceleration); 2: SimTK::SemiExplicitEulerIntegrator (fixed step); 3: SimTK::SemiExplicitEuler2Integrator (error-controlled, uses accuracy); 4: semi-explicit Euler, udot = F/m read from realize(Dynamics)
-  accuracy: 0.01    # 1, [1e-06, 1]: relative accuracy of integrator 3
+  integrator: 0    # SimTK::SemiExplicitEulerIntegrator, fixed step step_s / substeps
+  accuracy: 0.001
   settle_tolerance: 1e-06    # N, [1e-10, 0.0001]: LocalEnergyMinimizer convergence tolerance (its finest rung)
   settle_max_s: 1    # s, [0, 30]: longest simulated time of the dynamic check after energy minimisation
