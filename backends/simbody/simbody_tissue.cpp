@@ -30,7 +30,7 @@ std::vector<ParameterSpec> SimbodyParameterSpecs() {
        "default; plate_bending replaces them); border links get half"},
       {"plate_bending", "N*m", 1e-7, 1e-2, 2.0e-4, true, false,
        "flexural rigidity D of the plate-bending hinges (sheet_elasticity.h)"},
-      {"link_damping", "N*s/m", 0, 0.05, 0.001, false, false,
+      {"link_damping", "N*s/m", 0, 0.05, 0.003, false, false,
        "damper along structural and shear links, on their relative speed (in the membrane's "
        "Force::Custom)"},
       {"global_damping", "N*s/m", 0, 0.01, 1e-4, false, false,
@@ -49,10 +49,10 @@ std::vector<ParameterSpec> SimbodyParameterSpecs() {
       {"contact_offset_mm", "mm", 0, 5, 1.5, false, false,
        "node-to-surface distance at which contact starts (half the flap thickness keeps the "
        "mid-surface off the kidney)"},
-      {"nodes_x", "1", 5, 101, 21, false, true, "lattice nodes along the flap's x extent"},
-      {"nodes_y", "1", 5, 101, 21, false, true, "lattice nodes along the flap's y extent"},
+      {"nodes_x", "1", 5, 101, 17, false, true, "lattice nodes along the flap's x extent"},
+      {"nodes_y", "1", 5, 101, 17, false, true, "lattice nodes along the flap's y extent"},
       {"step_s", "s", 1e-3, 0.1, 1.0 / 240, false, false, "simulated time per environment step"},
-      {"substeps", "1", 1, 400, 18, false, true,
+      {"substeps", "1", 1, 400, 14, false, true,
        "integrator 0's fixed steps per environment step; also sets the friction cap's step"},
       {"integrator", "1", 0, 2, 0, false, true,
        "0: SimTK::SemiExplicitEulerIntegrator, fixed step step_s / substeps; "

@@ -10,17 +10,17 @@ parameters:
   shear_stiffness: 70         # N/m
   bend_stiffness: 0           # N/m, two-hop links (off: plate_bending replaces them)
   plate_bending: 2.0e-4       # N*m
-  link_damping: 0.001         # N*s/m
+  link_damping: 0.003    # N*s/m, along structural and shear links
   global_damping: 1.0e-4   # N*s/m, Simbody GlobalDamper on every node
   contact_stiffness: 60       # N/m, per full cell of area
   contact_damping: 0.01       # N*s/m, per full cell of area
   friction: 0.5               # 1
   slip_speed_mm_s: 5          # mm/s
   contact_offset_mm: 1.5      # mm
-  nodes_x: 21
-  nodes_y: 21
+  nodes_x: 17
+  nodes_y: 17
   step_s: 0.0041666667        # s (1/240, as Bullet)
-  substeps: 18               
+  substeps: 14
   integrator: 0    # SimTK::SemiExplicitEulerIntegrator, fixed step step_s / substeps
   accuracy: 0.001
   settle_tolerance: 1.0e-6

@@ -6,17 +6,17 @@ parameters:
   shear_stiffness: 24.5751551786579    # N/m, [0, 5000], calibrated: spring constant of the diagonal links
   bend_stiffness: 0    # N/m, [0, 1000]: spring constant of the two-hop bending links (chord-length links: cloth-like, off by default; plate_bending replaces them); border links get half
   plate_bending: 6.509318057680428e-05    # N*m, [0, 0.01], calibrated: flexural rigidity D of the plate-bending hinges (sheet_elasticity.h)
-  link_damping: 0.001    # N*s/m, [0, 0.05]: damper along structural and shear links, on their relative speed
+  link_damping: 0.003    # N*s/m, along structural and shear links
   global_damping: 1.0e-4   # N*s/m, Simbody GlobalDamper on every node
   contact_stiffness: 60    # N/m, [1, 10000]: penalty stiffness against kidney and tumour of a node with a full cell of area (border nodes get their area's share)
   contact_damping: 0.01    # N*s/m, [0, 0.5]: normal damper while in contact, per full cell (only pushes, never pulls)
   friction: 1.3159095074775846    # 1, [0, 1.5], calibrated: Coulomb friction coefficient against kidney and tumour (regularised)
   slip_speed_mm_s: 5    # mm/s, [0.01, 100]: tangential speed at which friction reaches its Coulomb value (regularisation)
   contact_offset_mm: 1.5    # mm, [0, 5]: node-to-surface distance at which contact starts (half the flap thickness keeps the mid-surface off the kidney)
-  nodes_x: 21    # 1, [5, 101]: lattice nodes along the flap's x extent
-  nodes_y: 21    # 1, [5, 101]: lattice nodes along the flap's y extent
+  nodes_x: 17
+  nodes_y: 17
   step_s: 0.0041666667    # s, [0.001, 0.1]: simulated time per environment step
-  substeps: 11    # 1, [1, 400]: integration steps per environment step (fixed-step integrators)
+  substeps: 9
   integrator: 0    # SimTK::SemiExplicitEulerIntegrator, fixed step step_s / substeps
   accuracy: 0.001
   settle_tolerance: 1e-06    # N, [1e-10, 0.0001]: LocalEnergyMinimizer convergence tolerance (its finest rung)
