@@ -2,7 +2,8 @@
 # `retractbench calibrate --backend simbody`. Physical values of a soft silicone from its datasheet
 # (E 70 kPa, nu 0.47, t 3 mm; unverified, see docs/calibration.md), not fitted to anything:
 # E t = 210 N/m, shear a third of it, D = E t^3 / (12 (1 - nu^2)) = 2.0e-4 N m. A sheet this
-# stiff needs 18 substeps of 1/240 s (the backend refuses fewer, saying how many).
+# stiff needs 14 fixed Simbody steps of 1/240 s on the 17 x 17 flap (the backend refuses fewer,
+# saying how many). Damping and contact values are hand-set too.
 backend: simbody
 provenance: "hand-set: soft-silicone datasheet values (E 70 kPa, nu 0.47, t 3 mm), not calibrated"
 parameters:

@@ -19,7 +19,7 @@ struct Case {
   std::map<std::string, double> tolerance;     // relative, per fitted parameter
 };
 
-// The backend's shipped (calibrated) set on its shipped 21 x 21 lattice makes the markers of all
+// The backend's shipped (calibrated) set on its shipped lattice makes the markers of all
 // four grasp points at two displacements (7.5 and 15 mm toward the target), plus 0.5 mm Gaussian
 // tracking noise per axis as the phantom has; the fit starts a factor 1.6-2 off on every
 // calibrated parameter (up or down) and must come back within the case's tolerances. Friction is
@@ -27,8 +27,9 @@ struct Case {
 void FitsBackFromNoisyMarkers(const Case& c) {
   const Scene scene = LoadScene(DefaultScenePath());
   const Parameters truth = LoadBackendParameters(c.backend, DefaultParametersPath(c.backend));
-  ASSERT_EQ(truth.GetInt("nodes_x"), 21);
-  ASSERT_EQ(truth.GetInt("nodes_y"), 21);
+  // The shipped lattice is the spec's default: 21 x 21 on Bullet's, 17 x 17 on Simbody's.
+  ASSERT_EQ(truth.GetInt("nodes_x"), int(truth.Spec("nodes_x").fallback));
+  ASSERT_EQ(truth.GetInt("nodes_y"), int(truth.Spec("nodes_y").fallback));
   const PhantomProtocol protocol = DefaultPhantomProtocol(scene);
   PhantomMeasurements m;
   m.layout = protocol.markers;
