@@ -12,18 +12,6 @@ bool ReplayOptions::IsValid(std::string* why) const {
   return valid::InRange(why, "hold_steps", hold_steps, 0, 100000);
 }
 
-Eigen::Vector3d InterpolateLattice(const FlapLattice& L, const std::vector<Eigen::Vector3d>& x,
-                                   const Eigen::Vector2d& material) {
-  const Eigen::Vector3d& lo = L.material.front();
-  const Eigen::Vector3d& hi = L.material.back();
-  const double fu = std::clamp((material.x() - lo.x()) / (hi.x() - lo.x()) * (L.nx - 1), 0.0, L.nx - 1.0);
-  const double fv = std::clamp((material.y() - lo.y()) / (hi.y() - lo.y()) * (L.ny - 1), 0.0, L.ny - 1.0);
-  const int iu = std::min(static_cast<int>(fu), L.nx - 2), iv = std::min(static_cast<int>(fv), L.ny - 2);
-  const double s = fu - iu, t = fv - iv;
-  return (1 - s) * (1 - t) * x[L.Index(iu, iv)] + s * (1 - t) * x[L.Index(iu + 1, iv)] +
-         (1 - s) * t * x[L.Index(iu, iv + 1)] + s * t * x[L.Index(iu + 1, iv + 1)];
-}
-
 MarkerPositions ReplayProtocol(TissueBackend& backend, const Scene& scene,
                                const PhantomMeasurements& protocol, const ReplayOptions& options,
                                std::vector<std::vector<Eigen::Vector3d>>* shapes) {

@@ -68,6 +68,7 @@ std::vector<BackendComparison> CompareBackends(const Scene& scene,
   std::vector<BackendComparison> out;
   std::vector<Trajectory> first_trajectories;
   std::vector<Eigen::Vector3d> first_rest;
+  FlapLattice first_lattice;
   for (const std::string& name : backends) {
     BackendComparison c;
     c.name = name;
@@ -82,7 +83,18 @@ std::vector<BackendComparison> CompareBackends(const Scene& scene,
     RetractionTask task(scene, MakeBackend(name, scene, params));
     task.set_exposure_function(RasterExposure(renderer));
     c.nodes = task.tissue().lattice().size();
-    const std::vector<Eigen::Vector3d> rest = task.tissue().rest_state().x;
+    const FlapLattice& lattice = task.tissue().lattice();
+    if (out.empty()) first_lattice = lattice;
+    // Backends may use lattices of different sizes (Simbody's is coarser): positions are
+    // compared at the first backend's nodes, read off this one's by their flat-sheet coordinates.
+    const bool same_lattice = lattice.nx == first_lattice.nx && lattice.ny == first_lattice.ny;
+    auto on_first = [&](const std::vector<Eigen::Vector3d>& x) {
+      if (same_lattice) return x;
+      std::vector<Eigen::Vector3d> y;
+      for (const Eigen::Vector3d& m : first_lattice.material) y.push_back(InterpolateLattice(lattice, x, m.head<2>()));
+      return y;
+    };
+    const std::vector<Eigen::Vector3d> rest = on_first(task.tissue().rest_state().x);
     if (out.empty()) first_rest = rest;
     const Difference r = Compare(rest, first_rest);
     c.rest_rms_vs_first = r.rms;
@@ -93,7 +105,7 @@ std::vector<BackendComparison> CompareBackends(const Scene& scene,
       Trajectory trajectory;
       BackendCase bc;
       bc.episode = RunEpisode(task, *policy, cases[k].second, 0, [&](const RetractionTask& t) {
-        trajectory.push_back(t.tissue().positions());
+        trajectory.push_back(on_first(t.tissue().positions()));
       });
       if (out.empty()) {
         first_trajectories.push_back(std::move(trajectory));

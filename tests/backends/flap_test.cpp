@@ -83,5 +83,23 @@ TEST_F(FlapTest, GridDistanceEqualsBruteForce) {
   EXPECT_GT(near, 50);
 }
 
+// Reading one lattice's shape off another (compare-backends across lattice sizes): at a node's
+// flat-sheet point it returns that node, between nodes the bilinear blend, and a 17 x 17 lattice
+// read at a 21 x 21 one's points reproduces a smooth (bilinear) shape exactly.
+TEST_F(FlapTest, InterpolateLatticeAtNodesBetweenThemAndAcrossSizes) {
+  const FlapLattice L = MakeFlapLattice(scene_, 17, 17);
+  const int i = L.Index(5, 9);
+  EXPECT_LT((InterpolateLattice(L, L.draped, L.material[i].head<2>()) - L.draped[i]).norm(), 1e-12);
+  const Eigen::Vector2d mid = 0.5 * (L.material[i] + L.material[L.Index(6, 9)]).head<2>();
+  EXPECT_LT((InterpolateLattice(L, L.draped, mid) - 0.5 * (L.draped[i] + L.draped[L.Index(6, 9)])).norm(), 1e-15);
+  auto shape = [](const Eigen::Vector3d& m) { return Eigen::Vector3d(m.x(), m.y(), 0.3 * m.x() * m.y() + 0.01); };
+  std::vector<Eigen::Vector3d> x;
+  for (const Eigen::Vector3d& m : L.material) x.push_back(shape(m));
+  const FlapLattice fine = MakeFlapLattice(scene_, 21, 21);
+  for (const Eigen::Vector3d& m : fine.material) {
+    EXPECT_LT((InterpolateLattice(L, x, m.head<2>()) - shape(m)).norm(), 1e-12);
+  }
+}
+
 }  // namespace
 }  // namespace rb

@@ -45,6 +45,11 @@ FlapLattice MakeFlapLattice(const Scene& scene, int nx, int ny);
 constexpr double kRestSpeed = 2e-3;  // m/s
 double RestKineticEnergyBound(const FlapLattice& lattice);  // J: 0.5 * free mass * kRestSpeed^2
 
+// Bilinear interpolation of node positions x on the lattice at a flat-sheet point (m), clamped to
+// the sheet: how lattices of different sizes are compared (calibration markers, compare-backends).
+Eigen::Vector3d InterpolateLattice(const FlapLattice& lattice, const std::vector<Eigen::Vector3d>& x,
+                                   const Eigen::Vector2d& material);
+
 // Largest stretch over structural and shear links: max(|x_a - x_b| / rest - 1, 0).
 double MaxStrain(const FlapLattice& lattice, const std::vector<Eigen::Vector3d>& x);
 // Per-node strain: the largest stretch of the structural and shear links at each node.

@@ -27,9 +27,7 @@ MarkerPositions ReplayProtocol(TissueBackend& backend, const Scene& scene,
                                const PhantomMeasurements& protocol, const ReplayOptions& options = {},
                                std::vector<std::vector<Eigen::Vector3d>>* shapes = nullptr);
 
-// Bilinear interpolation of node positions x on the lattice at a flat-sheet point (m).
-Eigen::Vector3d InterpolateLattice(const FlapLattice& lattice, const std::vector<Eigen::Vector3d>& x,
-                                   const Eigen::Vector2d& material);
+// InterpolateLattice (reading markers off the lattice) is in retractbench/backends/flap.h.
 
 // The measured positions flattened in the same order as MarkerPositions.
 MarkerPositions MeasuredPositions(const PhantomMeasurements& m);
