@@ -18,6 +18,8 @@ add_library(rb_backends
   xpbd/xpbd_tissue.cpp
   xpbd/xpbd_sheet.cpp
   xpbd/substep_loops.cpp
+  bullet/soft_body_tissue.cpp
+  bullet/ordered_soft_world.cpp
   simbody/sheet_forces.cpp
 )
 # The Simbody backend's force loops (simbody/sheet_forces.cpp) vectorise only where GCC may

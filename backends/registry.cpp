@@ -1,5 +1,6 @@
 #include <functional>
 
+#include "bullet/soft_body_tissue.h"
 #include "xpbd/xpbd_tissue.h"
 #include "simbody/simbody_tissue.h"
 #include "retractbench/backends/backend_names.h"
@@ -19,6 +20,7 @@ struct BackendEntry {
 const BackendEntry kBackends[] = {
     {"xpbd", &XpbdParameterSpecs, &MakeXpbdTissue},
     {"simbody", &SimbodyParameterSpecs, &MakeSimbodyTissue},
+    {"bullet", &BulletParameterSpecs, &MakeBulletTissue},
 };
 
 const BackendEntry& Find(const std::string& name) {

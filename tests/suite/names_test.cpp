@@ -36,9 +36,9 @@ TEST(Names, AlgorithmsAreOneList) {
 TEST(Names, BackendsAreTheRegistrysList) {
   for (const std::string& b : BackendNames()) EXPECT_TRUE(IsBackendName(b)) << b;
   EXPECT_FALSE(IsBackendName("havok"));
-  EXPECT_EQ(BackendNamesText(), "xpbd, simbody");
+  EXPECT_EQ(BackendNamesText(), "xpbd, simbody, bullet");
   EXPECT_NE(ErrorOf([] { BackendParameterSpecs("havok"); })
-                .find("unknown backend 'havok' (expected one of: xpbd, simbody)"),
+                .find("unknown backend 'havok' (expected one of: xpbd, simbody, bullet)"),
             std::string::npos);
 }
 
