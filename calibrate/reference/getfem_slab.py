@@ -20,12 +20,16 @@ import math
 import sys
 import time
 
-import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
-import yaml
+try:
+    import numpy as np
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+    import yaml
 
-import getfem as gf
+    import getfem as gf
+except ImportError as missing:  # python3-getfem is not in ci/install-deps.sh: CTest skips on 77
+    print(f"getfem_slab.py: {missing} (apt-get install --no-install-recommends python3-getfem python3-yaml)")
+    sys.exit(77)
 
 BOTTOM = 1  # mesh region: the faces on the kidney side
 
@@ -327,7 +331,11 @@ def cantilever(args):
     slab.solve(fixed)
     tip = dof_triples(slab.param, [(L, 0, 0)])
     beam = rho * 9.81 * t * w * L ** 4 / (8 * e * w * t ** 3 / 12)
-    print(f"cantilever tip deflection {-slab.U[tip[0][2]] * 1e3:.4f} mm, Euler-Bernoulli {beam * 1e3:.4f} mm")
+    sag = -slab.U[tip[0][2]]
+    print(f"cantilever tip deflection {sag * 1e3:.4f} mm, Euler-Bernoulli {beam * 1e3:.4f} mm")
+    # Q2 solids are within 0.1 % of the beam here; 0.5 % leaves room for the shear and 3D terms.
+    if abs(sag - beam) > 0.005 * beam:
+        sys.exit(f"cantilever: {sag * 1e3:.4f} mm is more than 0.5 % from {beam * 1e3:.4f} mm")
 
 
 def rms_max(a, b, layout, point, occlusion):
@@ -357,6 +365,28 @@ def write_markers(path, scene, layout, rest, trials, results, model):
                                [mm(c) for c in results[(g, k)][i]])
 
 
+def compare(args):
+    """RMS / max marker differences (visible markers) between two files of the protocol, per step."""
+    layout, trials = read_protocol(args.protocol)
+    a, b = read_markers(args.compare[0]), read_markers(args.compare[1])
+    rows = [["grasp", "grasp_x_mm", "grasp_y_mm", "step", "displacement_mm", "rms_mm", "max_mm", "worst_marker"]]
+    for key in [("rest", -1)] + [(g, k) for g in range(len(trials)) for k in range(len(trials[g][1]))]:
+        if key not in a or key not in b:
+            continue
+        if key[0] == "rest":
+            r = rms_max(a[key], b[key], layout, (math.inf, math.inf), 0.0)
+            rows.append(["rest", "", "", "", "", f"{r[0]:.3f}", f"{r[1]:.3f}", r[2]])
+            continue
+        point, disps = trials[key[0]]
+        r = rms_max(a[key], b[key], layout, point, args.occlusion_mm * 1e-3)
+        rows.append([key[0], f"{point[0] * 1e3:g}", f"{point[1] * 1e3:g}", key[1],
+                     f"{np.linalg.norm(disps[key[1]]) * 1e3:.1f}", f"{r[0]:.3f}", f"{r[1]:.3f}", r[2]])
+    out = open(args.summary_out, "w", newline="") if args.summary_out else sys.stdout
+    out.write(f"# {args.compare[0]} - {args.compare[1]}; RMS and max over the markers more than "
+              f"{args.occlusion_mm} mm from the grasp point\n")
+    csv.writer(out, lineterminator="\n").writerows(rows)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scene", default="data/scenes/phantom-v1.yaml")
@@ -382,9 +412,13 @@ def main():
                     "its steps also solve from its shape and report the energies (is the equilibrium unique?)")
     ap.add_argument("--surface-mm", type=float, default=2.5, help="grid spacing of --surface-out")
     ap.add_argument("--cantilever", action="store_true", help="only the cantilever validation")
+    ap.add_argument("--compare", nargs=2, metavar=("A.csv", "B.csv"),
+                    help="no solve: per-step marker differences between two marker files")
     args = ap.parse_args()
     if args.cantilever:
         return cantilever(args)
+    if args.compare:
+        return compare(args)
 
     t0 = time.process_time()
     sc = read_scene(args.scene)
