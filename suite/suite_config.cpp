@@ -149,6 +149,16 @@ bool SuiteTaskOptions::IsValid(std::string* why) const {
                      "grasped_start_share", "a share in (0, 1], got " + valid::Shown(grasped_start_share.value_or(1)));
 }
 
+std::vector<std::string> SuiteEvaluation::On(const std::string& training,
+                                             const std::vector<std::string>& suite_backends) const {
+  if (backends.empty()) return all_backends ? suite_backends : std::vector<std::string>{training};
+  std::vector<std::string> on{training};
+  for (const std::string& b : backends) {
+    if (b != training) on.push_back(b);
+  }
+  return on;
+}
+
 bool SuiteEvaluation::IsValid(std::string* why) const {
   return valid::InRange(why, "grid", nx, 1, 100) && valid::InRange(why, "grid", ny, 1, 100) &&
          valid::InRange(why, "repetitions", repetitions, 1, 100) &&
@@ -295,11 +305,23 @@ SuiteConfig LoadSuite(const std::filesystem::path& path) {
     }
     s.evaluation.nx = int(grid[0]);
     s.evaluation.ny = int(grid[1]);
-    const std::string on = ev->String("backends", "all");
-    if (on != "all" && on != "training") {
-      throw Error(ev->Where("backends") + ": expected all or training, got \"" + on + "\"");
+    if (ev->Has("backends") && ev->node()["backends"].IsSequence()) {
+      s.evaluation.backends = ev->Strings("backends");
+      std::set<std::string> listed;
+      for (const std::string& b : s.evaluation.backends) {
+        if (!IsBackendName(b)) {
+          throw Error(ev->Where("backends") + ": unknown backend '" + b + "' (expected " + BackendNamesText() + ")");
+        }
+        if (!listed.insert(b).second) throw Error(ev->Where("backends") + ": '" + b + "' listed twice");
+      }
+      if (s.evaluation.backends.empty()) throw Error(ev->Where("backends") + ": expected at least one backend");
+    } else {
+      const std::string on = ev->String("backends", "all");
+      if (on != "all" && on != "training") {
+        throw Error(ev->Where("backends") + ": expected all, training or a list of backends, got \"" + on + "\"");
+      }
+      s.evaluation.all_backends = on == "all";
     }
-    s.evaluation.all_backends = on == "all";
     s.evaluation.greedy = ev->Boolean("greedy", false);
     s.evaluation.repetitions = ev->Integer("repetitions", 1, 100, 1);
     s.evaluation.validation = ev->Boolean("validation", false);

@@ -218,7 +218,7 @@ JobOutcome RunJob(const SuiteConfig& suite, const SuiteJob& job,
              dir / ("validation-" + job.backend + ".json"), dir, none);
   }
   const std::vector<std::string> on =
-      suite.evaluation.all_backends ? suite.backends : std::vector<std::string>{job.backend};
+      suite.evaluation.On(job.backend, suite.backends);
   for (const std::string& backend : on) {
     evaluate(eval_scene, backend, EvaluationGrid::kTest, dir / ("evaluation-" + backend + ".json"), dir, none);
   }

@@ -42,11 +42,11 @@ INSTANTIATE_TEST_SUITE_P(
                       Fit{"xpbd", "phantom/phantom-40kpa-seed2.csv", "calibration/heldout/xpbd-40kpa.yaml"},
                       Fit{"xpbd", "phantom/phantom-120kpa-seed3.csv", "calibration/heldout/xpbd-120kpa.yaml"}));
 
+// The Simbody engine backend (2026-12-22) has its phantom-v1 fit; its held-out fits are not
+// made yet (docs/calibration.md), and the old backend's were removed rather than kept stale.
 INSTANTIATE_TEST_SUITE_P(
     Simbody, HeldOut,
-    ::testing::Values(Fit{"simbody", "phantom/phantom-v1.csv", "calibration/simbody.yaml"},
-                      Fit{"simbody", "phantom/phantom-40kpa-seed2.csv", "calibration/heldout/simbody-40kpa.yaml"},
-                      Fit{"simbody", "phantom/phantom-120kpa-seed3.csv", "calibration/heldout/simbody-120kpa.yaml"}));
+    ::testing::Values(Fit{"simbody", "phantom/phantom-v1.csv", "calibration/simbody.yaml"}));
 
 }  // namespace
 }  // namespace rb

@@ -33,7 +33,8 @@ std::string Edit(const std::string& text, const std::string& from, const std::st
 
 TEST(SuiteConfig, PaperPresetIsThePapersProtocol) {
   const SuiteConfig s = LoadSuite(SuitePath("paper"));
-  EXPECT_EQ(s.backends, (std::vector<std::string>{"xpbd", "simbody"}));
+  EXPECT_EQ(s.backends, (std::vector<std::string>{"xpbd"}));  // trained on the PBD backend
+  EXPECT_EQ(s.evaluation.On("xpbd", s.backends), (std::vector<std::string>{"xpbd", "bullet", "simbody"}));
   EXPECT_EQ(s.seeds, (std::vector<std::uint64_t>{0, 1, 2}));
   EXPECT_EQ(s.steps, 4'000'000);
   ASSERT_EQ(s.algorithms.size(), 2u);
@@ -45,10 +46,28 @@ TEST(SuiteConfig, PaperPresetIsThePapersProtocol) {
   EXPECT_FALSE(s.Algorithm("ppo").options.gail.enabled);
   EXPECT_EQ(s.LoadSuiteScene().task.max_steps, 2500);
   EXPECT_EQ(s.evaluation.nx * s.evaluation.ny, 49);
-  EXPECT_TRUE(s.evaluation.all_backends);
-  EXPECT_EQ(s.Jobs().size(), 12u);
+  EXPECT_EQ(s.Jobs().size(), 6u);
   EXPECT_EQ(s.Jobs()[0].name(), "xpbd-ppo-seed0");
   EXPECT_EQ(s.Jobs()[11].name(), "simbody-gail-seed2");
+}
+
+TEST(SuiteConfig, EvaluationBackendsAreAllTrainingOrAList) {
+  const std::string q = Quick();
+  const SuiteConfig s = LoadSuite(SuitePath("quick"));  // trains on xpbd, evaluates on all three
+  EXPECT_EQ(s.evaluation.On("xpbd", s.backends), (std::vector<std::string>{"xpbd", "bullet", "simbody"}));
+  SuiteEvaluation e;
+  e.all_backends = true;
+  EXPECT_EQ(e.On("simbody", {"xpbd", "simbody"}), (std::vector<std::string>{"xpbd", "simbody"}));
+  e.all_backends = false;
+  EXPECT_EQ(e.On("simbody", {"xpbd", "simbody"}), (std::vector<std::string>{"simbody"}));
+  e.backends = {"bullet", "simbody"};  // the training backend first, listed once
+  EXPECT_EQ(e.On("simbody", {"simbody"}), (std::vector<std::string>{"simbody", "bullet"}));
+  const std::string list = "  backends: [xpbd, bullet, simbody]";
+  EXPECT_NE(ErrorOf(Edit(q, list, "  backends: [xpbd, havok]")).find("evaluation.backends: unknown backend 'havok'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Edit(q, list, "  backends: [xpbd, xpbd]")).find("'xpbd' listed twice"), std::string::npos);
+  EXPECT_NE(ErrorOf(Edit(q, list, "  backends: []")).find("at least one backend"), std::string::npos);
+  EXPECT_NE(ErrorOf(Edit(q, list, "  backends: some")).find("expected all, training or a list"), std::string::npos);
 }
 
 TEST(SuiteConfig, QuickPresetAppliesOverridesAndEpisodeLength) {
@@ -62,7 +81,7 @@ TEST(SuiteConfig, QuickPresetAppliesOverridesAndEpisodeLength) {
 TEST(SuiteConfig, BadSuitesAreRefusedWithFileLineAndKey) {
   const std::string q = Quick();
   EXPECT_NE(ErrorOf(q + "colour: red\n").find("unknown key 'colour'"), std::string::npos);
-  EXPECT_NE(ErrorOf(Edit(q, "backends: [xpbd, simbody]", "backends: [xpbd, havok]"))
+  EXPECT_NE(ErrorOf(Edit(q, "backends: [xpbd]", "backends: [xpbd, havok]"))
                 .find("unknown backend 'havok'"),
             std::string::npos);
   EXPECT_NE(ErrorOf(Edit(q, "grid: [7, 7]", "grid: [7]")).find("evaluation.grid"), std::string::npos);
@@ -351,15 +370,17 @@ TEST(SuiteVariants, ScreenPresetIsOneBackendThreeSeedsWithValidation) {
 }
 
 // The screen's candidate at the paper's protocol: the paper preset's jobs plus the variant's.
+// The rerun (2026-12-18) trained on both backends of that date, before the paper preset moved to
+// training on xpbd alone: its xpbd jobs are the paper preset's, and it also has simbody's.
 TEST(SuiteVariants, PaperCandidatesIsThePaperProtocolWithTheChosenVariant) {
   const SuiteConfig paper = LoadSuite(SuitePath("paper"));
   const SuiteConfig s = LoadSuite("data/suites/paper-candidates.yaml");
-  EXPECT_EQ(s.backends, paper.backends);
+  EXPECT_EQ(s.backends, (std::vector<std::string>{"xpbd", "simbody"}));
   EXPECT_EQ(s.seeds, paper.seeds);
   EXPECT_EQ(s.steps, paper.steps);
   EXPECT_EQ(s.evaluation.nx, paper.evaluation.nx);
   EXPECT_EQ(s.evaluation.ny, paper.evaluation.ny);
-  EXPECT_EQ(s.evaluation.all_backends, paper.evaluation.all_backends);
+  EXPECT_TRUE(s.evaluation.all_backends);
   EXPECT_TRUE(s.evaluation.validation);
   EXPECT_EQ(s.scene_path, paper.scene_path);
   EXPECT_EQ(s.demos_path, paper.demos_path);

@@ -62,6 +62,13 @@ enum class CheckpointSelect { kFinal, kBestValidation };
 struct SuiteEvaluation {
   int nx = 7, ny = 7;         // start grid over the scene's evaluation area
   bool all_backends = true;   // evaluate on every backend (the transfer matrix), else training only
+  // Evaluate on these backends (a list in the file), beside the training one: a suite may train
+  // on the fast backend alone and still fill the transfer matrix on the engines. Empty: as
+  // all_backends says. Registered names, each once.
+  std::vector<std::string> backends;
+  // The backends a policy trained on `training` is evaluated on: the suite's (all), the training
+  // one (training), or the training one and then the listed ones.
+  std::vector<std::string> On(const std::string& training, const std::vector<std::string>& suite_backends) const;
   bool greedy = false;        // ML-Agents samples at inference; greedy is an option
   int repetitions = 1;        // episodes per start (different sampling seeds)
   // Also evaluate every policy on the scene's validation_grid, on its training backend
