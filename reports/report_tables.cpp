@@ -128,8 +128,8 @@ Table SelectionTable(const Context& c) {
     }
   }
   t.notes = "A declared protocol beside the paper's final policy (docs/suite.md, \"Checkpoint "
-            "selection\"): every kept checkpoint of a run (one per checkpoint_every steps and the "
-            "newest) was evaluated on the validation starts, and the one with the highest "
+            "selection\"): the first checkpoint of each checkpoint_every-step interval and the final "
+            "one were evaluated on the validation starts, and the one with the highest "
             "validation ATE (ties: the later) on the evaluation grid, with the final policy's "
             "sampling seeds. ATE and intervals as in the ATE table; the difference is selected "
             "minus final, the two resampled independently.";

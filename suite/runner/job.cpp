@@ -42,8 +42,8 @@ std::string StepName(std::int64_t step) {
   return buf;
 }
 
-// evaluation: {select: best-validation} (docs/suite.md "Checkpoint selection"): every kept
-// checkpoint on the validation starts (the final one's is validation-<backend>.json; the others'
+// evaluation: {select: best-validation} (docs/suite.md "Checkpoint selection"): the first
+// checkpoint of each checkpoint_every interval and the final one on the validation starts (the final one's is validation-<backend>.json; the others'
 // in selection/, same sampling seeds), the best by validation ATE (ties: the later) recorded in
 // selection-<backend>.json, then evaluated on the grid on every evaluation backend as
 // selected-evaluation-<backend>.json. Each file is skipped if it exists, so a killed job resumes.
@@ -52,12 +52,21 @@ void SelectCheckpoint(const SuiteConfig& suite, const SuiteJob& job, const Scene
                       const EvaluateFn& evaluate) {
   namespace fs = std::filesystem;
   const fs::path final_checkpoint = LatestCheckpoint(dir);
-  std::vector<fs::path> checkpoints;
+  std::vector<fs::path> all;
   for (const auto& e : fs::directory_iterator(dir / "checkpoints")) {
     const std::string name = e.path().filename().string();
-    if (name.rfind("step-", 0) == 0 && e.path().extension() == ".ckpt") checkpoints.push_back(e.path());
+    if (name.rfind("step-", 0) == 0 && e.path().extension() == ".ckpt") all.push_back(e.path());
   }
-  std::sort(checkpoints.begin(), checkpoints.end());
+  std::sort(all.begin(), all.end());
+  // The candidates: the first checkpoint of each checkpoint_every-step interval (those the
+  // training keeps for good) and the final one, however many others keep_checkpoints left.
+  std::vector<fs::path> checkpoints;
+  std::int64_t last_bucket = -1;
+  for (const fs::path& c : all) {
+    const std::int64_t bucket = std::stoll(c.stem().string().substr(5)) / suite.evaluation.checkpoint_every;
+    if (bucket != last_bucket || c == final_checkpoint) checkpoints.push_back(c);
+    last_bucket = bucket;
+  }
   Scene validation = scene;
   validation.evaluation_grid = *scene.validation_grid;
   nlohmann::json candidates = nlohmann::json::array();

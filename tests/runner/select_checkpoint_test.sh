@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# evaluation: {select: best-validation}: every kept checkpoint (one per checkpoint_every steps and
-# the newest) is evaluated on the validation starts, the best by validation ATE (ties: the later)
+# evaluation: {select: best-validation}: the first checkpoint of each checkpoint_every interval and
+# the final one are evaluated on the validation starts, the best by validation ATE (ties: the later)
 # on the grid; training is what it is without selection, and the report has the selection table.
 set -euo pipefail
 exe=$1
@@ -16,8 +16,9 @@ import json, os, sys
 run = sys.argv[1]
 s = json.load(open(f"{run}/selection-bullet.json"))
 steps = [c["step"] for c in s["candidates"]]
-# checkpoints every 500+ steps at episode ends: the first of each 1000-step interval and the 3 newest
-assert steps == sorted(steps) and len(steps) >= 4 and steps[-1] == s["final_step"] == 3000, steps
+# checkpoints every 500+ steps at episode ends: the first of each 1000-step interval and the final
+assert steps == sorted(steps) and len(steps) == 4 and steps[-1] == s["final_step"] == 3000, steps
+assert [x // 1000 for x in steps[:3]] == [0, 1, 2], steps
 for c in s["candidates"]:
     v = json.load(open(os.path.join(run, c["validation_file"])))
     assert len(v["per_start"]) == 36 and abs(v["ate"] - c["validation_ate"]) < 1e-12, c

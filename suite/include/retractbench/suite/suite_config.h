@@ -38,7 +38,8 @@ struct SuiteAlgorithm {
 };
 
 // Which policy of a training the suite evaluates on the grid: the last (the paper's "final
-// policy"), or in addition the kept checkpoint that scores best on the validation starts.
+// policy"), or in addition the checkpoint (one per checkpoint_every steps, or the final) that
+// scores best on the validation starts.
 enum class CheckpointSelect { kFinal, kBestValidation };
 
 struct SuiteEvaluation {
