@@ -223,6 +223,11 @@ void CopyRunInputs(const Context& c, const fs::path& out_dir) {
     for (const auto& [backend, e] : r.validations) files.push_back("validation-" + backend + ".json");
     if (r.policy_field) files.push_back("policy_field.csv");
     if (fs::is_regular_file(r.dir / "timing.csv")) files.push_back("timing.csv");
+    // The per-update diagnostics and checkpoint selection's files, where a run has them (the
+    // selection table reads the latter; docs/suite.md "Checkpoint selection").
+    if (fs::is_regular_file(r.dir / "diagnostics.csv")) files.push_back("diagnostics.csv");
+    for (const auto& [backend, e] : r.selected_evaluations) files.push_back("selected-evaluation-" + backend + ".json");
+    if (fs::is_regular_file(r.dir / ("selection-" + r.backend + ".json"))) files.push_back("selection-" + r.backend + ".json");
     if (r.montage && framed.insert(r.algo).second) files.push_back(fs::path("frames") / "montage.png");
     for (const fs::path& f : files) {
       fs::create_directories((to / f).parent_path());
