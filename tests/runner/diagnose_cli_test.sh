@@ -8,8 +8,8 @@ src=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 json() { python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2], {"d": d}))' "$@"; }
-"$exe" job --suite "$src/tests/runner/tiny-suite.yaml" --job bullet-ppo-seed0 --runs "$work/runs" >/dev/null 2>&1
-run="$work/runs/bullet-ppo-seed0"
+"$exe" job --suite "$src/tests/runner/tiny-suite.yaml" --job xpbd-ppo-seed0 --runs "$work/runs" >/dev/null 2>&1
+run="$work/runs/xpbd-ppo-seed0"
 
 # The value line from a given point, for every kept checkpoint (the newest 3 of the tiny suite).
 "$exe" diagnose value-line --run "$run" --from 0,0,40 --points 5 --no-render --json >"$work/vl.json"
@@ -30,7 +30,7 @@ test "$(json "$work/pull.json" 'd["summary"]["expert"]["reached"]')" = 4
 
 # The report draws the value line when the file is there.
 "$exe" report "$work/runs" --out "$work/report" --grid 2x2 --no-render >/dev/null 2>&1
-test -f "$work/report/figures/value_line-bullet-ppo-seed0.gp"
+test -f "$work/report/figures/value_line-xpbd-ppo-seed0.gp"
 grep -q Diagnostics "$work/report/index.html"
 
 # Hostile inputs: status 2 and a message naming the problem.
@@ -53,7 +53,7 @@ m = json.load(open(sys.argv[1])); m["backend"] = "havok"; json.dump(m, open(sys.
 PY
 refused "key 'backend'" diagnose pulling --run "$work/bad"
 cp "$run/manifest.json" "$work/bad/manifest.json"
-echo '{"sampling_seed": 3, "per_start": [{"start_mm": [1, "x", 3]}]}' >"$work/bad/evaluation-bullet.json"
+echo '{"sampling_seed": 3, "per_start": [{"start_mm": [1, "x", 3]}]}' >"$work/bad/evaluation-xpbd.json"
 refused "start_mm" diagnose pulling --run "$work/bad"
 refused "start_mm" diagnose value-line --run "$work/bad"
 for f in "$work/bad"/checkpoints/*.ckpt; do head -c 1000 "$f" >"$f.t"; mv "$f.t" "$f"; done

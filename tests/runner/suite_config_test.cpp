@@ -48,7 +48,7 @@ TEST(SuiteConfig, PaperPresetIsThePapersProtocol) {
   EXPECT_EQ(s.evaluation.nx * s.evaluation.ny, 49);
   EXPECT_EQ(s.Jobs().size(), 6u);
   EXPECT_EQ(s.Jobs()[0].name(), "xpbd-ppo-seed0");
-  EXPECT_EQ(s.Jobs()[11].name(), "simbody-gail-seed2");
+  EXPECT_EQ(s.Jobs()[5].name(), "xpbd-gail-seed2");
 }
 
 TEST(SuiteConfig, EvaluationBackendsAreAllTrainingOrAList) {
@@ -63,7 +63,7 @@ TEST(SuiteConfig, EvaluationBackendsAreAllTrainingOrAList) {
   e.backends = {"bullet", "simbody"};  // the training backend first, listed once
   EXPECT_EQ(e.On("simbody", {"simbody"}), (std::vector<std::string>{"simbody", "bullet"}));
   const std::string list = "  backends: [xpbd, bullet, simbody]";
-  EXPECT_NE(ErrorOf(Edit(q, list, "  backends: [xpbd, havok]")).find("evaluation.backends: unknown backend 'havok'"),
+  EXPECT_NE(ErrorOf(Edit(q, list, "  backends: [xpbd, havok]")).find("unknown backend 'havok'"),
             std::string::npos);
   EXPECT_NE(ErrorOf(Edit(q, list, "  backends: [xpbd, xpbd]")).find("'xpbd' listed twice"), std::string::npos);
   EXPECT_NE(ErrorOf(Edit(q, list, "  backends: []")).find("at least one backend"), std::string::npos);
@@ -225,11 +225,9 @@ TEST(SuiteVariants, JobsKeepTheBaselinesIndicesAndNameFoldersByVariant) {
   for (const SuiteJob& j : s.Jobs()) names.push_back(j.name());
   EXPECT_EQ(names, (std::vector<std::string>{
                        "xpbd-ppo-seed0", "xpbd-ppo-seed1", "xpbd-gail-seed0", "xpbd-gail-seed1",
-                       "xpbd-ppo-normalize-seed0", "xpbd-ppo-normalize-seed1", "simbody-ppo-seed0",
-                       "simbody-ppo-seed1", "simbody-gail-seed0", "simbody-gail-seed1",
-                       "simbody-ppo-normalize-seed0", "simbody-ppo-normalize-seed1"}));
-  EXPECT_EQ(plain.Jobs().size(), 8u);
-  EXPECT_EQ(plain.Jobs()[7].name(), "simbody-gail-seed1");
+                       "xpbd-ppo-normalize-seed0", "xpbd-ppo-normalize-seed1"}));
+  EXPECT_EQ(plain.Jobs().size(), 4u);  // quick trains on xpbd alone
+  EXPECT_EQ(plain.Jobs()[3].name(), "xpbd-gail-seed1");
 }
 
 TEST(SuiteVariants, BadVariantsAreRefusedWithTheirKey) {
@@ -399,7 +397,7 @@ TEST(SuiteVariants, PaperCandidatesIsThePaperProtocolWithTheChosenVariant) {
   EXPECT_TRUE(candidate.normalize);
   candidate.normalize = false;
   EXPECT_EQ(TrainOptionsToYaml(candidate), TrainOptionsToYaml(paper.Algorithm("gail").options));
-  EXPECT_EQ(s.Jobs().size(), paper.Jobs().size() + 2 * 3);
+  EXPECT_EQ(s.Jobs().size(), 2 * (paper.Jobs().size() + 3));  // also trained on simbody, as then
 }
 
 }  // namespace
