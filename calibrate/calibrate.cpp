@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -14,6 +15,15 @@
 #include "retractbench/common/validate.h"
 
 namespace rb {
+
+ReplayOptions EquilibriumReplay() {
+  ReplayOptions r;
+  r.hold_steps = 60;
+  r.equilibrium_speed_mm_s = 0.01;
+  r.quiet_steps = 3;
+  r.max_hold_steps = 3000;
+  return r;
+}
 
 bool CalibrationOptions::IsValid(std::string* why) const {
   std::string inner;
@@ -32,6 +42,8 @@ bool CalibrationOptions::IsValid(std::string* why) const {
                      "search_min_step", "1 < search_min_step <= search_step <= 1000, got " +
                          valid::Shown(search_min_step) + " and " + valid::Shown(search_step)) &&
          valid::InRange(why, "search_evaluations", search_evaluations, 0, 1'000'000) &&
+         valid::InRange(why, "seed_hold_steps", seed_hold_steps, 0, 100000) &&
+         valid::InRange(why, "max_cpu_seconds", max_cpu_seconds, 0.0, 1e7) &&
          valid::InRange(why, "max_iterations", max_iterations, 0, 1'000'000) &&
          valid::Positive(why, "function_tolerance", function_tolerance, 1.0) &&
          valid::That(why, fit_floor > 0 && fit_floor < 1, "fit_floor",
@@ -72,7 +84,9 @@ class ProtocolSimulator {
     std::vector<double> key(p, p + scaling_.names.size());
     auto it = cache_.find(key);
     if (it != cache_.end()) return it->second.get();
-    if (cache_.size() > 64) cache_.clear();  // one LM iteration needs 2n + 2 points at most
+    // One LM iteration needs 2n + 2 points; keeping several lets the covariance at the end reuse
+    // the last accepted point's difference points.
+    if (cache_.size() > 256) cache_.clear();
     Parameters params = base_;
     for (size_t i = 0; i < key.size(); ++i) params.Set(scaling_.names[i], scaling_.Value(i, key[i]));
     std::unique_ptr<MarkerPositions> result;
@@ -123,6 +137,26 @@ struct MarkerResidual {
 bool HasParameter(const Parameters& p, const std::string& name) {
   return std::any_of(p.specs().begin(), p.specs().end(), [&](const ParameterSpec& s) { return s.name == name; });
 }
+
+// Stops Levenberg-Marquardt (keeping its best point) once the process has used `limit` seconds
+// of CPU time: the fit's budget, whatever the machine's load.
+class CpuBudget : public ceres::IterationCallback {
+ public:
+  explicit CpuBudget(double limit) : limit_(limit) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    if (limit_ > 0 && CpuSeconds() > limit_) {
+      hit_ = true;
+      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+  static double CpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+  bool hit() const { return hit_; }
+
+ private:
+  double limit_;
+  bool hit_ = false;
+};
 
 // The robust cost Ceres minimises, 1/2 sum_i rho(|e_i|^2), of a simulation (+inf if it failed).
 double Cost(const MarkerPositions* x, const MarkerPositions& measured, const std::vector<char>& visible,
@@ -205,9 +239,9 @@ int GridSearch(const std::function<double(const std::vector<double>&)>& cost,
 
 MarkerPositions SimulateProtocol(const std::string& backend, const Scene& scene,
                                  const Parameters& parameters, const PhantomMeasurements& protocol,
-                                 const ReplayOptions& options) {
+                                 const ReplayOptions& options, HoldStats* stats) {
   std::unique_ptr<TissueBackend> tissue = MakeBackend(backend, scene, parameters);
-  return ReplayProtocol(*tissue, scene, protocol, options);
+  return ReplayProtocol(*tissue, scene, protocol, options, nullptr, stats);
 }
 
 CalibrationReport Calibrate(const std::string& backend, const Scene& scene, const Parameters& start,
@@ -215,6 +249,7 @@ CalibrationReport Calibrate(const std::string& backend, const Scene& scene, cons
                             Parameters* fitted) {
   CheckValid(options, "calibrate");
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = CpuBudget::CpuSeconds();
   Scaling scaling;
   for (const ParameterSpec& s : start.specs())
     if (options.names.empty() ? s.calibrated
@@ -277,15 +312,49 @@ CalibrationReport Calibrate(const std::string& backend, const Scene& scene, cons
   const auto cost = [&](const std::vector<double>& q) {
     return Cost(simulator.Positions(q.data()), measured, visible, huber);
   };
-  double best = 0;
+  const auto rmse = [&](const std::vector<double>& q) {
+    const MarkerPositions* x = simulator.Positions(q.data());
+    return x ? CompareMarkers(m, *x, visible).overall_mm : std::numeric_limits<double>::infinity();
+  };
+  report.start_cost = cost(p);
+  // The seed stages may run on a cheaper replay (seed_replay); each stage's gain is measured on
+  // the fit's own cost, so the gains add up to the whole fit's.
+  const bool same_replay = !options.seed_on_fixed_hold || !options.replay.equilibrium();
+  ReplayOptions seed_replay = options.replay;
+  if (!same_replay) {
+    seed_replay.equilibrium_speed_mm_s = 0;
+    seed_replay.hold_steps = options.seed_hold_steps;
+  }
+  ProtocolSimulator seed_simulator(backend, scene, start, scaling, m, seed_replay);
+  seed_simulator.set_auto_substeps(options.auto_substeps);
+  ProtocolSimulator& seeder = same_replay ? simulator : seed_simulator;
+  const auto seed_cost = [&](const std::vector<double>& q) {
+    return Cost(seeder.Positions(q.data()), measured, visible, huber);
+  };
+  const auto simulations = [&] { return simulator.simulations() + (same_replay ? 0 : seed_simulator.simulations()); };
+  auto stage = [&](const std::string& name, int simulations_before, double before, const std::vector<double>& from) {
+    // A seed chosen on the cheaper replay that is worse on the fit's cost is not taken.
+    if (!(cost(p) <= before)) p = from;
+    report.stages.push_back({name, simulations() - simulations_before, before, cost(p), rmse(p), 0});
+  };
   if (options.grid_levels > 1) {
-    report.grid_evaluations = GridSearch(cost, lower, upper, options.grid_levels,
+    const double before = cost(p);
+    const std::vector<double> from = p;
+    const int sims = simulations();
+    double best = 0;
+    report.grid_evaluations = GridSearch(seed_cost, lower, upper, options.grid_levels,
                                          std::log(options.grid_spacing), &p, &best);
+    stage("grid", sims, before, from);
   }
   if (options.search_evaluations > 0) {
-    report.search_evaluations = CompassSearch(cost, lower, upper, std::log(options.search_step),
+    const double before = cost(p);
+    const std::vector<double> from = p;
+    const int sims = simulations();
+    double best = 0;
+    report.search_evaluations = CompassSearch(seed_cost, lower, upper, std::log(options.search_step),
                                               std::log(options.search_min_step),
                                               options.search_evaluations, &p, &best);
+    stage("compass", sims, before, from);
   }
   ceres::Solver::Options so;
   so.minimizer_type = ceres::TRUST_REGION;  // bounds need a trust-region minimiser
@@ -295,11 +364,28 @@ CalibrationReport Calibrate(const std::string& backend, const Scene& scene, cons
   so.max_num_iterations = options.max_iterations;
   so.function_tolerance = options.function_tolerance;
   so.parameter_tolerance = 1e-4;
+  CpuBudget budget(options.max_cpu_seconds > 0 ? cpu0 + options.max_cpu_seconds : 0);
+  so.callbacks.push_back(&budget);
   so.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  report.iterations = static_cast<int>(summary.iterations.size()) - 1;
-  report.termination = summary.message;
+  const int before_lm = simulations();
+  const double lm_before = cost(p);
+  if (options.max_iterations > 0) {
+    ceres::Solve(so, &problem, &summary);
+    report.iterations = static_cast<int>(summary.iterations.size()) - 1;
+    report.termination = budget.hit() ? "CPU budget of " + std::to_string(static_cast<int>(options.max_cpu_seconds)) +
+                                            " s reached after " + std::to_string(summary.iterations.size() - 1) +
+                                            " iterations (" + summary.message + ")"
+                                      : summary.message;
+    report.lm_initial_cost = summary.initial_cost;
+    report.lm_final_cost = summary.final_cost;
+    report.lm_successful_steps = summary.num_successful_steps;
+    report.lm_unsuccessful_steps = summary.num_unsuccessful_steps;
+    report.stages.push_back({"levenberg-marquardt", simulations() - before_lm, lm_before, cost(p), rmse(p), 0});
+  } else {
+    report.termination = "Levenberg-Marquardt skipped (max_iterations 0)";
+    report.lm_initial_cost = report.lm_final_cost = lm_before;
+  }
 
   *fitted = start;
   for (int i = 0; i < n; ++i) fitted->Set(scaling.names[i], scaling.Value(i, p[i]));
@@ -317,17 +403,24 @@ CalibrationReport Calibrate(const std::string& backend, const Scene& scene, cons
     }
   }
   report.substeps = HasParameter(*fitted, "substeps") ? fitted->GetInt("substeps") : 0;
+  report.replay = options.replay;
   // "After" is the fitted set exactly as written (with its own substeps), simulated once more.
-  report.after = CompareMarkers(m, SimulateProtocol(backend, scene, *fitted, m, options.replay), visible);
+  const MarkerPositions after = SimulateProtocol(backend, scene, *fitted, m, options.replay, &report.hold);
+  report.after = CompareMarkers(m, after, visible);
+  report.fitted_cost = Cost(&after, measured, visible, huber);
   ++report.simulations;
-  if (!std::isfinite(report.after.overall_mm) || !std::isfinite(summary.final_cost)) {
+  if (!std::isfinite(report.after.overall_mm) || !std::isfinite(report.fitted_cost)) {
     throw Error("calibrate: the fit against " + source + " ended with a non-finite marker RMSE or cost "
                 "(no parameters written)");
   }
+  const double gain = report.start_cost - report.fitted_cost;
+  for (StageReport& st : report.stages)
+    st.share = gain > 0 ? (st.cost_before - st.cost_after) / gain : 0;
 
   // Standard deviations: Ceres's covariance (J^T J)^-1 of p at the solution, scaled by the
   // residual variance (the residuals are in mm, not normalised by the noise), then mapped to
-  // the value by the delta method (d value / d p = value).
+  // the value by the delta method (d value / d p = value). p = 1 + ln(value / lo), so the
+  // covariance of p is that of ln(value).
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
   co.null_space_rank = -1;
@@ -336,17 +429,22 @@ CalibrationReport Calibrate(const std::string& backend, const Scene& scene, cons
   std::vector<std::pair<const double*, const double*>> blocks = {{p.data(), p.data()}};
   std::vector<double> cov(n * n, std::numeric_limits<double>::quiet_NaN());
   const int dof = 3 * residual_blocks - n;
-  const double variance = dof > 0 ? 2 * summary.final_cost / dof : 0;
-  const bool have_cov = summary.termination_type != ceres::FAILURE && covariance.Compute(blocks, &problem) &&
+  const double variance = dof > 0 ? 2 * report.lm_final_cost / dof : 0;
+  const bool have_cov = covariance.Compute(blocks, &problem) &&
                         covariance.GetCovarianceBlock(p.data(), p.data(), cov.data());
+  if (have_cov) {
+    report.covariance.assign(n, std::vector<double>(n));
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) report.covariance[i][j] = cov[i * n + j] * variance;
+  }
   for (int i = 0; i < n; ++i) {
     const double value = fitted->Get(scaling.names[i]);
-    const double sd = have_cov ? value * std::sqrt(std::max(0.0, cov[i * n + i] * variance))
+    const double sd = have_cov ? value * std::sqrt(std::max(0.0, report.covariance[i][i]))
                                : std::numeric_limits<double>::quiet_NaN();
     report.parameters.push_back({scaling.names[i], start.Spec(scaling.names[i]).unit,
                                  start.Get(scaling.names[i]), value, sd});
   }
-  report.simulations += simulator.simulations();
+  report.simulations += simulations();
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;
 }

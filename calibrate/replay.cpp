@@ -9,7 +9,46 @@
 namespace rb {
 
 bool ReplayOptions::IsValid(std::string* why) const {
-  return valid::InRange(why, "hold_steps", hold_steps, 0, 100000);
+  return valid::InRange(why, "hold_steps", hold_steps, 0, 100000) &&
+         valid::InRange(why, "equilibrium_speed_mm_s", equilibrium_speed_mm_s, 0.0, 1e6) &&
+         valid::InRange(why, "quiet_steps", quiet_steps, 1, 100000) &&
+         valid::That(why, max_hold_steps <= 1'000'000 && (max_hold_steps >= hold_steps || !equilibrium()),
+                     "max_hold_steps", "hold_steps <= max_hold_steps <= 1000000 (equilibrium hold), got " +
+                         valid::Shown(max_hold_steps) + " with hold_steps " + valid::Shown(hold_steps));
+}
+
+void HoldTip(TissueBackend& backend, const Eigen::Vector3d& tip, const ReplayOptions& options, HoldStats* stats) {
+  if (!options.equilibrium()) {
+    for (int s = 0; s < options.hold_steps; ++s) backend.Step(tip);
+    if (stats) {
+      ++stats->readings;
+      stats->held_steps += options.hold_steps;
+    }
+    return;
+  }
+  // The fastest node's speed over the last env step (pinned and grasped nodes move with the tip,
+  // which is still, so every node counts), mm/s.
+  std::vector<Eigen::Vector3d> before = backend.positions();
+  const double to_mm_s = 1e3 / backend.step_duration();
+  int quiet = 0, steps = 0;
+  double speed = 0;
+  while (steps < options.max_hold_steps) {
+    backend.Step(tip);
+    ++steps;
+    const std::vector<Eigen::Vector3d>& now = backend.positions();
+    double moved = 0;
+    for (size_t i = 0; i < now.size(); ++i) moved = std::max(moved, (now[i] - before[i]).squaredNorm());
+    speed = std::sqrt(moved) * to_mm_s;
+    before = now;
+    quiet = speed < options.equilibrium_speed_mm_s ? quiet + 1 : 0;
+    if (steps >= options.hold_steps && quiet >= options.quiet_steps) break;
+  }
+  if (stats) {
+    ++stats->readings;
+    stats->held_steps += steps;
+    stats->capped += quiet < options.quiet_steps ? 1 : 0;
+    stats->max_final_speed_mm_s = std::max(stats->max_final_speed_mm_s, speed);
+  }
 }
 
 Eigen::Vector3d InterpolateLattice(const FlapLattice& L, const std::vector<Eigen::Vector3d>& x,
@@ -26,7 +65,7 @@ Eigen::Vector3d InterpolateLattice(const FlapLattice& L, const std::vector<Eigen
 
 MarkerPositions ReplayProtocol(TissueBackend& backend, const Scene& scene,
                                const PhantomMeasurements& protocol, const ReplayOptions& options,
-                               std::vector<std::vector<Eigen::Vector3d>>* shapes) {
+                               std::vector<std::vector<Eigen::Vector3d>>* shapes, HoldStats* stats) {
   CheckValid(options, "calibrate: replay");
   CheckAgainstScene(protocol, scene);
   const FlapLattice& L = backend.lattice();
@@ -57,7 +96,7 @@ MarkerPositions ReplayProtocol(TissueBackend& backend, const Scene& scene,
         tip = from + (to - from) * (static_cast<double>(s) / steps);
         backend.Step(tip);
       }
-      for (int s = 0; s < options.hold_steps; ++s) backend.Step(tip);
+      HoldTip(backend, tip, options, stats);
       read();
       if (shapes) shapes->push_back(backend.positions());
     }

@@ -15,6 +15,7 @@
 #include "retractbench/calibrate/phantom.h"
 #include "retractbench/common/atomic_file.h"
 #include "retractbench/common/error.h"
+#include "retractbench/common/validate.h"
 
 namespace rb {
 namespace {
@@ -28,8 +29,14 @@ std::string Fixed(double v, int digits) {
 void AddCalibrate(CLI::App& app) {
   struct Options {
     std::string backend, measurements, out, scene, params, replay_out;
-    int max_iterations = 25, hold_steps = 60, search_evaluations = 150, grid_levels = 3;
-    double occlusion_mm = 6.0;
+    CalibrationOptions defaults;
+    int max_iterations = defaults.max_iterations, hold_steps = defaults.replay.hold_steps,
+        search_evaluations = defaults.search_evaluations, grid_levels = defaults.grid_levels,
+        max_hold_steps = defaults.replay.max_hold_steps;
+    double occlusion_mm = defaults.occlusion_mm, equilibrium_mm_s = defaults.replay.equilibrium_speed_mm_s,
+           relative_step = defaults.relative_step, max_cpu_seconds = defaults.max_cpu_seconds;
+    int seed_hold_steps = defaults.seed_hold_steps;
+    bool seed_on_equilibria = !defaults.seed_on_fixed_hold;
     bool json = false, fixed_substeps = false;
   };
   auto opt = std::make_shared<Options>();
@@ -42,7 +49,13 @@ void AddCalibrate(CLI::App& app) {
   cmd->add_option("--max-iterations", opt->max_iterations, "Levenberg-Marquardt iterations")->capture_default_str()->check(CLI::Range(0, 100000));
   cmd->add_option("--grid-levels", opt->grid_levels, "Values per parameter of the coarse grid before the local searches (< 2: none)")->capture_default_str()->check(CLI::Range(0, 9));
   cmd->add_option("--search-evaluations", opt->search_evaluations, "Simulations of the compass search before Levenberg-Marquardt (0: none)")->capture_default_str()->check(CLI::Range(0, 100000));
-  cmd->add_option("--hold-steps", opt->hold_steps, "Env steps held at each displacement")->capture_default_str()->check(CLI::Range(0, 100000));
+  cmd->add_option("--hold-steps", opt->hold_steps, "Env steps held at each displacement (the fewest, with an equilibrium hold)")->capture_default_str()->check(CLI::Range(0, 100000));
+  cmd->add_option("--equilibrium-mm-s", opt->equilibrium_mm_s, "Hold each displacement until every node is slower than this, mm/s (0: a fixed hold of --hold-steps)")->capture_default_str()->check(CLI::Range(0.0, 1000.0));
+  cmd->add_option("--max-hold-steps", opt->max_hold_steps, "Cap on an equilibrium hold, env steps")->capture_default_str()->check(CLI::Range(0, 1000000));
+  cmd->add_option("--relative-step", opt->relative_step, "Ceres's relative step of the central differences on the log-scaled parameters")->capture_default_str()->check(CLI::Range(1e-6, 0.5));
+  cmd->add_option("--seed-hold-steps", opt->seed_hold_steps, "Fixed hold of the seed stages (grid, compass), env steps")->capture_default_str()->check(CLI::Range(0, 100000));
+  cmd->add_flag("--seed-on-equilibria", opt->seed_on_equilibria, "Run the seed stages on the equilibrium hold too (slower)");
+  cmd->add_option("--max-cpu-seconds", opt->max_cpu_seconds, "Levenberg-Marquardt stops after the iteration that passes this CPU time since the start, s (0: no limit)")->capture_default_str()->check(CLI::Range(0.0, 1e7));
   cmd->add_option("--occlusion-mm", opt->occlusion_mm, "Markers this close to the grasp point are hidden under the jaws (left out), mm")->capture_default_str()->check(CLI::Range(0.0, 100.0));
   cmd->add_flag("--fixed-substeps", opt->fixed_substeps, "Never raise substeps for a stiffer fit (the fit stays within the start's stable range)");
   cmd->add_option("--replay-out", opt->replay_out, "Also write the fitted backend's markers in the measurement format")->check(WritableFile());
@@ -55,21 +68,27 @@ void AddCalibrate(CLI::App& app) {
     CalibrationOptions options;
     options.max_iterations = opt->max_iterations;
     options.replay.hold_steps = opt->hold_steps;
+    options.replay.equilibrium_speed_mm_s = opt->equilibrium_mm_s;
+    options.replay.max_hold_steps = opt->max_hold_steps;
+    options.relative_step = opt->relative_step;
+    options.seed_hold_steps = opt->seed_hold_steps;
+    options.seed_on_fixed_hold = !opt->seed_on_equilibria;
+    options.max_cpu_seconds = opt->max_cpu_seconds;
     options.occlusion_mm = opt->occlusion_mm;
     options.search_evaluations = opt->search_evaluations;
     options.grid_levels = opt->grid_levels;
     options.auto_substeps = !opt->fixed_substeps;
+    CheckValid(options, "calibrate");  // before the first simulation
     Parameters fitted = start;
     std::cerr << "calibrate: fitting " << opt->backend << " to " << opt->measurements << " ("
               << m.num_positions() << " marker positions)\n";
     const CalibrationReport r = Calibrate(opt->backend, scene, start, m, options, &fitted);
     std::ostringstream provenance;
     provenance << "retractbench calibrate --backend " << opt->backend << " --measurements "
-               << opt->measurements << " (hold " << opt->hold_steps << " steps, occlusion "
-               << Fixed(opt->occlusion_mm, 1) << " mm): marker RMSE "
-               << Fixed(r.before.overall_mm, 2) << " -> " << Fixed(r.after.overall_mm, 2) << " mm, "
-               << r.grid_evaluations << " grid + " << r.search_evaluations << " compass simulations, "
-               << r.iterations << " LM iterations";
+               << opt->measurements;
+    if (!opt->params.empty()) provenance << " --parameters " << opt->params;
+    provenance << " (" << DescribeReplay(options.replay) << ", occlusion " << Fixed(opt->occlusion_mm, 1)
+               << " mm): " << CalibrationSummary(r);
     WriteFileAtomic(opt->out, fitted.ToYaml(opt->backend, provenance.str()));
     if (!opt->replay_out.empty()) {
       const MarkerPositions x = SimulateProtocol(opt->backend, scene, fitted, m, options.replay);
@@ -91,6 +110,10 @@ void AddCalibrate(CLI::App& app) {
       std::cout << "  grasp " << g << " (" << Fixed(m.grasps[g].point.x() * 1e3, 0) << ", "
                 << Fixed(m.grasps[g].point.y() * 1e3, 0) << ") mm: " << Fixed(r.before.per_grasp_mm[g], 3)
                 << " -> " << Fixed(r.after.per_grasp_mm[g], 3) << " mm\n";
+    for (const StageReport& s : r.stages)
+      std::cout << "  stage " << s.name << ": " << s.simulations << " simulations, cost " << Fixed(s.cost_before, 1)
+                << " -> " << Fixed(s.cost_after, 1) << " (" << Fixed(100 * s.share, 0) << " % of the gain), RMSE "
+                << Fixed(s.rmse_after_mm, 3) << " mm\n";
     for (const FittedParameter& p : r.parameters)
       std::cout << "  " << p.name << ": " << p.before << " -> " << p.after << " +- " << p.std_dev << " " << p.unit << "\n";
     std::cout << "  " << r.termination << "\n  -> " << opt->out << "\n";

@@ -15,6 +15,24 @@
 namespace rb {
 namespace {
 
+// The replay a fit was made with, from its provenance ("hold 60 steps" or "equilibrium hold:
+// nodes < S mm/s for Q steps, A-B steps"), so each fit is replayed as it was measured.
+ReplayOptions ReplayOf(const std::string& provenance) {
+  ReplayOptions r;
+  std::smatch m;
+  if (std::regex_search(provenance, m, std::regex("equilibrium hold: nodes < ([0-9.e+-]+) mm/s for ([0-9]+) steps, ([0-9]+)-([0-9]+) steps"))) {
+    r.equilibrium_speed_mm_s = std::stod(m[1]);
+    r.quiet_steps = std::stoi(m[2]);
+    r.hold_steps = std::stoi(m[3]);
+    r.max_hold_steps = std::stoi(m[4]);
+  } else if (std::regex_search(provenance, m, std::regex("hold ([0-9]+) steps"))) {
+    r.hold_steps = std::stoi(m[1]);
+  } else {
+    ADD_FAILURE() << "no replay in the provenance: " << provenance;
+  }
+  return r;
+}
+
 struct Fit {
   std::string backend, phantom, parameters;  // under the data directory
 };
@@ -26,10 +44,11 @@ TEST_P(HeldOut, FitReplaysUnderTwoMillimetresAndAsReported) {
   const Scene scene = LoadScene(DefaultScenePath());
   const PhantomMeasurements m = ReadMeasurements(DataDir() / f.phantom);
   const Parameters p = LoadBackendParameters(f.backend, DataDir() / f.parameters);
-  const MarkerErrors e = CompareMarkers(m, SimulateProtocol(f.backend, scene, p, m), VisibleMarkers(m, 6.0));
+  const std::string provenance = YamlMap::LoadFile(DataDir() / f.parameters).String("provenance");
+  const MarkerErrors e =
+      CompareMarkers(m, SimulateProtocol(f.backend, scene, p, m, ReplayOf(provenance)), VisibleMarkers(m, 6.0));
   EXPECT_LE(e.overall_mm, 2.0) << f.parameters << " on " << f.phantom;
   // "marker RMSE A -> B mm" in the provenance: B is what the fit measured on the set it wrote.
-  const std::string provenance = YamlMap::LoadFile(DataDir() / f.parameters).String("provenance");
   std::smatch match;
   ASSERT_TRUE(std::regex_search(provenance, match, std::regex("-> ([0-9.]+) mm"))) << provenance;
   EXPECT_NEAR(e.overall_mm, std::stod(match[1]), 0.005) << f.parameters;

@@ -42,8 +42,12 @@ void FitsBackFromNoisyMarkers(const Case& c) {
   }
   CalibrationOptions options;
   options.replay.hold_steps = c.hold_steps;
+  options.replay.equilibrium_speed_mm_s = 0;  // the fixed hold these cases were sized for
   options.grid_levels = 0;  // the start is within the compass search's reach
+  options.search_evaluations = 150;
   options.search_min_step = 1.02;
+  options.relative_step = 1e-2;  // the stages these cases were sized for
+  options.max_iterations = 25;
   MarkerPositions x = SimulateProtocol(c.backend, scene, truth, m, options.replay);
   std::mt19937_64 rng(7);
   std::normal_distribution<double> noise(0.0, 0.5e-3);

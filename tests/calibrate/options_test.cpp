@@ -43,6 +43,9 @@ TEST(CalibrateOptions, CalibrateRefusesABadFieldNamingIt) {
       {"function_tolerance", [](CalibrationOptions& o) { o.function_tolerance = 0; }},
       {"fit_floor", [](CalibrationOptions& o) { o.fit_floor = 1; }},
       {"replay.hold_steps", [](CalibrationOptions& o) { o.replay.hold_steps = -1; }},
+      {"replay.equilibrium_speed_mm_s", [](CalibrationOptions& o) { o.replay.equilibrium_speed_mm_s = -1; }},
+      {"replay.quiet_steps", [](CalibrationOptions& o) { o.replay.quiet_steps = 0; }},
+      {"replay.max_hold_steps", [](CalibrationOptions& o) { o.replay.max_hold_steps = o.replay.hold_steps - 1; }},
   };
   for (const auto& [field, spoil] : table) {
     CalibrationOptions o;
