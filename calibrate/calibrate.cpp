@@ -364,6 +364,10 @@ CalibrationReport Calibrate(const std::string& backend, const Scene& scene, cons
   so.max_num_iterations = options.max_iterations;
   so.function_tolerance = options.function_tolerance;
   so.parameter_tolerance = 1e-4;
+  // No projected line search along LM's step (Ceres runs one whenever a problem has bounds): it
+  // evaluates the full Jacobian at every trial, 2n simulations each, and tripled the cost of a
+  // fit's LM stage. Without it Ceres's Plus clips the step to the bounds.
+  so.max_num_line_search_step_size_iterations = 0;
   CpuBudget budget(options.max_cpu_seconds > 0 ? cpu0 + options.max_cpu_seconds : 0);
   so.callbacks.push_back(&budget);
   so.logging_type = ceres::SILENT;

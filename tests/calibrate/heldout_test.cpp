@@ -3,7 +3,8 @@
 // made by `retractbench phantom synthesize --youngs-kpa 40 --seed 2` and `--youngs-kpa 120 --seed
 // 3`; the fits in data/calibration/heldout/, each written by `retractbench calibrate` from the
 // hand-set start, command in its provenance) and the shipped fit on the shipped phantom replay
-// under 2.0 mm marker RMSE, and to the RMSE their provenance reports (they were written exactly).
+// under 2.0 mm marker RMSE, and to the RMSE their provenance reports (they were written exactly),
+// each replayed with the hold its provenance names (a fixed 60 steps, or an equilibrium hold).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -66,6 +67,14 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Fit{"simbody", "phantom/phantom-v1.csv", "calibration/simbody.yaml"},
                       Fit{"simbody", "phantom/phantom-40kpa-seed2.csv", "calibration/heldout/simbody-40kpa.yaml"},
                       Fit{"simbody", "phantom/phantom-120kpa-seed3.csv", "calibration/heldout/simbody-120kpa.yaml"}));
+
+// The refits made on quasi-static equilibria with Ceres's LM (docs/calibration.md, "Fits on
+// equilibria"), replayed with the equilibrium hold their provenance names. Not shipped: the
+// shipped sets stay what the committed results were made with.
+INSTANTIATE_TEST_SUITE_P(
+    Refits, HeldOut,
+    ::testing::Values(Fit{"bullet", "phantom/phantom-v1.csv", "calibration/refits/bullet.yaml"},
+                      Fit{"bullet", "phantom/phantom-40kpa-seed2.csv", "calibration/refits/bullet-40kpa.yaml"}));
 
 }  // namespace
 }  // namespace rb
