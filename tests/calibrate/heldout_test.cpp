@@ -74,7 +74,9 @@ INSTANTIATE_TEST_SUITE_P(
 INSTANTIATE_TEST_SUITE_P(
     Refits, HeldOut,
     ::testing::Values(Fit{"bullet", "phantom/phantom-v1.csv", "calibration/refits/bullet.yaml"},
-                      Fit{"bullet", "phantom/phantom-40kpa-seed2.csv", "calibration/refits/bullet-40kpa.yaml"}));
+                      Fit{"bullet", "phantom/phantom-40kpa-seed2.csv", "calibration/refits/bullet-40kpa.yaml"},
+                      Fit{"bullet", "phantom/phantom-120kpa-seed3.csv", "calibration/refits/bullet-120kpa.yaml"},
+                      Fit{"simbody", "phantom/phantom-v1.csv", "calibration/refits/simbody.yaml"}));
 
 }  // namespace
 }  // namespace rb
