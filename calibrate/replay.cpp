@@ -12,7 +12,7 @@ bool ReplayOptions::IsValid(std::string* why) const {
   return valid::InRange(why, "hold_steps", hold_steps, 0, 100000) &&
          valid::InRange(why, "equilibrium_speed_mm_s", equilibrium_speed_mm_s, 0.0, 1e6) &&
          valid::InRange(why, "quiet_steps", quiet_steps, 1, 100000) &&
-         valid::That(why, max_hold_steps <= 1'000'000 && (max_hold_steps >= hold_steps || !equilibrium()),
+         valid::That(why, max_hold_steps >= 0 && max_hold_steps <= 1'000'000 && (max_hold_steps >= hold_steps || !equilibrium()),
                      "max_hold_steps", "hold_steps <= max_hold_steps <= 1000000 (equilibrium hold), got " +
                          valid::Shown(max_hold_steps) + " with hold_steps " + valid::Shown(hold_steps));
 }
