@@ -1,11 +1,11 @@
 # Parameters of the bullet tissue backend (see docs/backends.md).
 backend: bullet
-provenance: "retractbench calibrate --backend bullet --measurements data/phantom/phantom-v1.csv --parameters data/phantom/handset-bullet.yaml (equilibrium hold: nodes < 0.01 mm/s for 3 steps, 60-3000 steps, occlusion 6.0 mm): marker RMSE 4.29 -> 1.79 mm; cost 1311.9 -> 464.7 (1 of 16 holds capped); grid 82 simulations, cost 1311.9 -> 495.6 (96 % of the gain); Ceres LM 2 iterations (3 successful), 62 simulations, cost 495.6 -> 464.7 (4 % of the gain); Parameter tolerance reached. Relative step_norm: 4.523526e-05 <= 1.000000e-04.; sd of ln(value): stretch_stiffness 0.0763, shear_stiffness 0.0363, plate_bending 0.0249, friction 0.0821; correlations: stretch_stiffness/shear_stiffness -0.37 stretch_stiffness/plate_bending 0.51 stretch_stiffness/friction 0.80 shear_stiffness/plate_bending -0.39 shear_stiffness/friction -0.13 plate_bending/friction -0.11"
+provenance: "retractbench calibrate --backend bullet --measurements data/phantom/phantom-v1.csv --parameters data/phantom/handset-bullet.yaml (equilibrium hold: nodes < 0.01 mm/s for 3 steps, 60-3000 steps, occlusion 6.0 mm): marker RMSE 4.29 -> 1.79 mm; cost 1311.9 -> 463.7 (1 of 16 holds capped); grid 82 simulations, cost 1311.9 -> 495.6 (96 % of the gain); Ceres LM 15 iterations (7 successful), 71 simulations, cost 495.6 -> 463.7 (4 % of the gain); Maximum number of iterations reached. Number of iterations: 15.; sd of ln(value): stretch_stiffness 0.0923, shear_stiffness 0.0434, plate_bending 0.0282, friction 0.00729; correlations: stretch_stiffness/shear_stiffness -0.62 stretch_stiffness/plate_bending -0.08 stretch_stiffness/friction -0.10 shear_stiffness/plate_bending 0.14 shear_stiffness/friction 0.27 plate_bending/friction 0.12"
 parameters:
-  stretch_stiffness: 54.87946075453622    # N/m, [1, 5000], calibrated: XPBD spring constant of an interior structural link (membrane stiffness ~ E*t); border links get half
-  shear_stiffness: 13.0586805975166    # N/m, [0, 5000], calibrated: XPBD spring constant of the diagonal links
-  plate_bending: 5.392756968390766e-05    # N*m, [0, 0.01], calibrated: flexural rigidity D of the plate-bending hinges (sheet_elasticity.h)
-  friction: 0.29297327979577703    # 1, [0, 1.5], calibrated: friction against kidney and tumour: a contact removes a node's sliding up to friction times its normal correction (position-based Coulomb)
+  stretch_stiffness: 56.06392568040402    # N/m, [1, 5000], calibrated: XPBD spring constant of an interior structural link (membrane stiffness ~ E*t); border links get half
+  shear_stiffness: 14.047556004423019    # N/m, [0, 5000], calibrated: XPBD spring constant of the diagonal links
+  plate_bending: 5.472749377472368e-05    # N*m, [0, 0.01], calibrated: flexural rigidity D of the plate-bending hinges (sheet_elasticity.h)
+  friction: 0.28426388502852035    # 1, [0, 1.5], calibrated: friction against kidney and tumour: a contact removes a node's sliding up to friction times its normal correction (position-based Coulomb)
   damping: 0.05    # 1, [0, 0.99]: kDP, velocity damping per Bullet step (dt-dependent; fixed, not calibrated)
   nodes_x: 21    # 1, [5, 101]: lattice nodes along the flap's x extent
   nodes_y: 21    # 1, [5, 101]: lattice nodes along the flap's y extent
