@@ -255,6 +255,11 @@ CalibrationReport Calibrate(const std::string& backend, const Scene& scene, cons
     if (options.names.empty() ? s.calibrated
                               : std::find(options.names.begin(), options.names.end(), s.name) != options.names.end()) {
       if (s.integer) throw Error("calibrate: parameter '" + s.name + "' is an integer and cannot be fitted");
+      // Fitted on a log scale: the spec must bound it within [0, upper], upper > 0.
+      if (!(s.lower >= 0 && s.upper > 0 && s.upper > s.lower && std::isfinite(s.upper)))
+        throw Error("calibrate: parameter '" + s.name + "' of backend '" + backend + "' has bounds [" +
+                    valid::Shown(s.lower) + ", " + valid::Shown(s.upper) +
+                    "]; expected 0 <= lower < upper (finite) to fit it on a log scale");
       scaling.names.push_back(s.name);
       scaling.lo.push_back(s.lower > 0 ? s.lower : options.fit_floor * s.upper);
       scaling.hi.push_back(s.upper);
