@@ -76,7 +76,9 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Fit{"bullet", "phantom/phantom-v1.csv", "calibration/refits/bullet.yaml"},
                       Fit{"bullet", "phantom/phantom-40kpa-seed2.csv", "calibration/refits/bullet-40kpa.yaml"},
                       Fit{"bullet", "phantom/phantom-120kpa-seed3.csv", "calibration/refits/bullet-120kpa.yaml"},
-                      Fit{"simbody", "phantom/phantom-v1.csv", "calibration/refits/simbody.yaml"}));
+                      Fit{"simbody", "phantom/phantom-v1.csv", "calibration/refits/simbody.yaml"},
+                      Fit{"simbody", "phantom/phantom-40kpa-seed2.csv", "calibration/refits/simbody-40kpa.yaml"},
+                      Fit{"simbody", "phantom/phantom-120kpa-seed3.csv", "calibration/refits/simbody-120kpa.yaml"}));
 
 }  // namespace
 }  // namespace rb

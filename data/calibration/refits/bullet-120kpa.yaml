@@ -1,11 +1,11 @@
 # Parameters of the bullet tissue backend (see docs/backends.md).
 backend: bullet
-provenance: "retractbench calibrate --backend bullet --measurements data/phantom/phantom-120kpa-seed3.csv --parameters data/phantom/handset-bullet.yaml (equilibrium hold: nodes < 0.01 mm/s for 3 steps, 60-3000 steps, occlusion 6.0 mm): marker RMSE 3.16 -> 1.66 mm; cost 942.3 -> 456.1 (0 of 16 holds capped); grid 82 simulations, cost 942.3 -> 470.0 (97 % of the gain); Ceres LM 11 iterations (9 successful), 445 simulations, cost 470.0 -> 456.1 (3 % of the gain); Parameter tolerance reached. Relative step_norm: 3.715284e-05 <= 1.000000e-04.; sd of ln(value): stretch_stiffness 0.0155, shear_stiffness 0.0526, plate_bending 0.0358, friction 0.0468; correlations: stretch_stiffness/shear_stiffness 0.34 stretch_stiffness/plate_bending -0.12 stretch_stiffness/friction 0.17 shear_stiffness/plate_bending -0.95 shear_stiffness/friction 0.04 plate_bending/friction 0.04"
+provenance: "retractbench calibrate --backend bullet --measurements data/phantom/phantom-120kpa-seed3.csv --parameters data/phantom/handset-bullet.yaml (equilibrium hold: nodes < 0.01 mm/s for 3 steps, 60-3000 steps, occlusion 6.0 mm): marker RMSE 3.16 -> 1.68 mm; cost 942.3 -> 465.2 (0 of 16 holds capped); grid 82 simulations, cost 942.3 -> 470.0 (99 % of the gain); Ceres LM 9 iterations (2 successful), 26 simulations, cost 470.0 -> 465.2 (1 % of the gain); Function tolerance reached. |cost_change|/cost: 3.815669e-05 <= 1.000000e-04; sd of ln(value): stretch_stiffness 0.0655, shear_stiffness 0.0751, plate_bending 0.0351, friction 0.402; correlations: stretch_stiffness/shear_stiffness 0.79 stretch_stiffness/plate_bending -0.16 stretch_stiffness/friction 0.01 shear_stiffness/plate_bending -0.71 shear_stiffness/friction -0.06 plate_bending/friction 0.11"
 parameters:
-  stretch_stiffness: 218.48351410735853    # N/m, [1, 5000], calibrated: XPBD spring constant of an interior structural link (membrane stiffness ~ E*t); border links get half
-  shear_stiffness: 322.72680292826897    # N/m, [0, 5000], calibrated: XPBD spring constant of the diagonal links
-  plate_bending: 0.00017158212908340581    # N*m, [0, 0.01], calibrated: flexural rigidity D of the plate-bending hinges (sheet_elasticity.h)
-  friction: 0.12860489321678892    # 1, [0, 1.5], calibrated: friction against kidney and tumour: a contact removes a node's sliding up to friction times its normal correction (position-based Coulomb)
+  stretch_stiffness: 209.3639659012901    # N/m, [1, 5000], calibrated: XPBD spring constant of an interior structural link (membrane stiffness ~ E*t); border links get half
+  shear_stiffness: 280.7082004321632    # N/m, [0, 5000], calibrated: XPBD spring constant of the diagonal links
+  plate_bending: 0.00019208625539796228    # N*m, [0, 0.01], calibrated: flexural rigidity D of the plate-bending hinges (sheet_elasticity.h)
+  friction: 0.10283743912241447    # 1, [0, 1.5], calibrated: friction against kidney and tumour: a contact removes a node's sliding up to friction times its normal correction (position-based Coulomb)
   damping: 0.05    # 1, [0, 0.99]: kDP, velocity damping per Bullet step (dt-dependent; fixed, not calibrated)
   nodes_x: 21    # 1, [5, 101]: lattice nodes along the flap's x extent
   nodes_y: 21    # 1, [5, 101]: lattice nodes along the flap's y extent
