@@ -2,7 +2,6 @@
 terminated vs truncated, rendering, bad arguments, checkpoints."""
 
 import copy
-import math
 import pickle
 
 import numpy as np
@@ -15,7 +14,7 @@ DOWN = [0, 0, 1]
 
 @pytest.fixture(scope="module")
 def env():
-    e = retractbench.make("Retraction-v0", backend="bullet")
+    e = retractbench.make("Retraction-v0", backend="xpbd")
     yield e
     e.close()
 
@@ -65,7 +64,7 @@ def test_reset_start_option(env):
 
 
 def test_step_types_and_truncation():
-    env = retractbench.make("Retraction-v0", backend="bullet", max_episode_steps=5)
+    env = retractbench.make("Retraction-v0", backend="xpbd", max_episode_steps=5)
     env.reset(seed=0)
     for t in range(5):
         obs, reward, terminated, truncated, info = env.step(np.array([0, 0, 0]))
@@ -79,27 +78,35 @@ def test_step_types_and_truncation():
         env.step([0, 0, 0])
 
 
-def test_termination_on_success_with_exposure(env):
-    obs, _ = env.reset(options={"start_mm": [20, 0, 50]})
-    ret, steps = 0.0, 0
+def _expert_episode(env):
+    env.reset(options={"start_mm": [20, 0, 50]})
+    steps = 0
     while True:
         obs, reward, terminated, truncated, info = env.step(env.expert_action())
-        ret += reward
         steps += 1
         if terminated or truncated:
-            break
+            return reward, terminated, truncated, info, steps
+        assert "exposure" not in info  # not measured before success
+
+
+def test_termination_on_success_with_exposure(env):
+    reward, terminated, truncated, info, steps = _expert_episode(env)
     assert terminated and not truncated
     assert info["success"] and info["grasped_now"] is False
-    assert 0.0 < info["exposure"] <= 1.0
+    assert type(info["exposure"]) is float and 0.0 < info["exposure"] <= 1.0
     assert info["tear"] in (True, False) and info["max_strain"] > 0
     assert -0.5 < reward <= 0  # grasped branch of eq. 2
     assert steps < 500
 
 
-def test_exposure_nan_unless_success(env):
-    env.reset(seed=1)
+def test_exposure_only_when_measured(env):
+    _, info = env.reset(seed=1)
+    assert "exposure" not in info
     _, _, _, _, info = env.step([0, 0, 0])
-    assert math.isnan(info["exposure"]) and not info["success"]
+    assert "exposure" not in info and not info["success"]
+    # Without the renderer a success has no exposure either (no NaN placeholder).
+    _, terminated, _, info, _ = _expert_episode(retractbench.make(backend="xpbd", measure_exposure=False))
+    assert terminated and info["success"] and "exposure" not in info
 
 
 def test_render(env):
@@ -115,8 +122,8 @@ def test_bad_arguments():
     with pytest.raises(ValueError, match="unknown environment id"):
         retractbench.make("Retraction-v1")
     with pytest.raises(ValueError, match="max_episode_steps"):
-        retractbench.make(backend="bullet", max_episode_steps=0)
-    env = retractbench.make(backend="bullet")
+        retractbench.make(backend="xpbd", max_episode_steps=0)
+    env = retractbench.make(backend="xpbd")
     with pytest.raises(RuntimeError, match="before reset"):
         env.step([0, 0, 0])
     env.reset(seed=0)
@@ -133,11 +140,11 @@ def test_bad_arguments():
     with pytest.raises(ValueError, match="seed"):
         env.reset(seed=-1)
     with pytest.raises(ValueError, match="render_mode"):
-        retractbench.make(backend="bullet", render_mode="human")
+        retractbench.make(backend="xpbd", render_mode="human")
 
 
 def _grasped_env():
-    env = retractbench.make(backend="bullet")
+    env = retractbench.make(backend="xpbd")
     env.reset(options={"start_mm": [-15, 0, 50]})
     while True:
         _, _, _, _, info = env.step(DOWN)
@@ -168,7 +175,7 @@ def test_pickle_and_state_resume_bit_for_bit():
     assert _rollout(clone, 20) == expected
     assert _rollout(deep, 20) == expected
     # set_state on another environment of the same options, after it did something else.
-    other = retractbench.make(backend="bullet")
+    other = retractbench.make(backend="xpbd")
     other.reset(seed=9)
     other.step([0, 0, 0])
     other.set_state(state)
@@ -182,9 +189,9 @@ def test_pickle_and_state_resume_bit_for_bit():
 
 
 def test_set_state_refuses_other_options_and_garbage():
-    env = retractbench.make(backend="bullet", max_episode_steps=10)
+    env = retractbench.make(backend="xpbd", max_episode_steps=10)
     env.reset(seed=0)
-    other = retractbench.make(backend="bullet")
+    other = retractbench.make(backend="xpbd")
     with pytest.raises(ValueError, match="other options"):
         other.set_state(env.get_state())
     with pytest.raises(ValueError, match="get_state"):
