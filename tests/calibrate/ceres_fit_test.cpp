@@ -11,7 +11,7 @@
 namespace rb {
 namespace {
 
-const char* kBackend = "bullet";  // the XPBD solver
+const char* kBackend = "xpbd";  // the XPBD solver
 
 // The shipped set on an 11 x 11 lattice.
 Parameters SmallSet() {

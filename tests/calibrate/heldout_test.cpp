@@ -73,9 +73,9 @@ INSTANTIATE_TEST_SUITE_P(
 // shipped sets stay what the committed results were made with.
 INSTANTIATE_TEST_SUITE_P(
     Refits, HeldOut,
-    ::testing::Values(Fit{"bullet", "phantom/phantom-v1.csv", "calibration/refits/bullet.yaml"},
-                      Fit{"bullet", "phantom/phantom-40kpa-seed2.csv", "calibration/refits/bullet-40kpa.yaml"},
-                      Fit{"bullet", "phantom/phantom-120kpa-seed3.csv", "calibration/refits/bullet-120kpa.yaml"},
+    ::testing::Values(Fit{"xpbd", "phantom/phantom-v1.csv", "calibration/refits/xpbd.yaml"},
+                      Fit{"xpbd", "phantom/phantom-40kpa-seed2.csv", "calibration/refits/xpbd-40kpa.yaml"},
+                      Fit{"xpbd", "phantom/phantom-120kpa-seed3.csv", "calibration/refits/xpbd-120kpa.yaml"},
                       Fit{"simbody", "phantom/phantom-v1.csv", "calibration/refits/simbody.yaml"},
                       Fit{"simbody", "phantom/phantom-40kpa-seed2.csv", "calibration/refits/simbody-40kpa.yaml"},
                       Fit{"simbody", "phantom/phantom-120kpa-seed3.csv", "calibration/refits/simbody-120kpa.yaml"}));

@@ -1,5 +1,5 @@
-# Parameters of the bullet tissue backend (see docs/backends.md).
-backend: bullet
+# Parameters of the xpbd tissue backend (see docs/backends.md).
+backend: xpbd
 provenance: "retractbench calibrate --backend bullet --measurements data/phantom/phantom-120kpa-seed3.csv --parameters data/phantom/handset-bullet.yaml (equilibrium hold: nodes < 0.01 mm/s for 3 steps, 60-3000 steps, occlusion 6.0 mm): marker RMSE 3.16 -> 1.68 mm; cost 942.3 -> 465.2 (0 of 16 holds capped); grid 82 simulations, cost 942.3 -> 470.0 (99 % of the gain); Ceres LM 9 iterations (2 successful), 26 simulations, cost 470.0 -> 465.2 (1 % of the gain); Function tolerance reached. |cost_change|/cost: 3.815669e-05 <= 1.000000e-04; sd of ln(value): stretch_stiffness 0.0655, shear_stiffness 0.0751, plate_bending 0.0351, friction 0.402; correlations: stretch_stiffness/shear_stiffness 0.79 stretch_stiffness/plate_bending -0.16 stretch_stiffness/friction 0.01 shear_stiffness/plate_bending -0.71 shear_stiffness/friction -0.06 plate_bending/friction 0.11"
 parameters:
   stretch_stiffness: 209.3639659012901    # N/m, [1, 5000], calibrated: XPBD spring constant of an interior structural link (membrane stiffness ~ E*t); border links get half

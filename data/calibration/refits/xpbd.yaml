@@ -1,5 +1,5 @@
-# Parameters of the bullet tissue backend (see docs/backends.md).
-backend: bullet
+# Parameters of the xpbd tissue backend (see docs/backends.md).
+backend: xpbd
 provenance: "retractbench calibrate --backend bullet --measurements data/phantom/phantom-v1.csv --parameters data/phantom/handset-bullet.yaml (equilibrium hold: nodes < 0.01 mm/s for 3 steps, 60-3000 steps, occlusion 6.0 mm): marker RMSE 4.29 -> 1.79 mm; cost 1311.9 -> 463.7 (1 of 16 holds capped); grid 82 simulations, cost 1311.9 -> 495.6 (96 % of the gain); Ceres LM 15 iterations (7 successful), 71 simulations, cost 495.6 -> 463.7 (4 % of the gain); Maximum number of iterations reached. Number of iterations: 15.; sd of ln(value): stretch_stiffness 0.0923, shear_stiffness 0.0434, plate_bending 0.0282, friction 0.00729; correlations: stretch_stiffness/shear_stiffness -0.62 stretch_stiffness/plate_bending -0.08 stretch_stiffness/friction -0.10 shear_stiffness/plate_bending 0.14 shear_stiffness/friction 0.27 plate_bending/friction 0.12"
 parameters:
   stretch_stiffness: 56.06392568040402    # N/m, [1, 5000], calibrated: XPBD spring constant of an interior structural link (membrane stiffness ~ E*t); border links get half

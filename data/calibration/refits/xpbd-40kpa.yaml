@@ -1,5 +1,5 @@
-# Parameters of the bullet tissue backend (see docs/backends.md).
-backend: bullet
+# Parameters of the xpbd tissue backend (see docs/backends.md).
+backend: xpbd
 provenance: "retractbench calibrate --backend bullet --measurements data/phantom/phantom-40kpa-seed2.csv --parameters data/phantom/handset-bullet.yaml (equilibrium hold: nodes < 0.01 mm/s for 3 steps, 60-3000 steps, occlusion 6.0 mm): marker RMSE 3.65 -> 1.59 mm; cost 1092.0 -> 422.2 (0 of 16 holds capped); grid 82 simulations, cost 1092.0 -> 490.3 (90 % of the gain); Ceres LM 15 iterations (8 successful), 79 simulations, cost 490.3 -> 422.2 (10 % of the gain); Maximum number of iterations reached. Number of iterations: 15.; sd of ln(value): stretch_stiffness 0.0846, shear_stiffness 0.0367, plate_bending 0.025, friction 0.00649; correlations: stretch_stiffness/shear_stiffness -0.09 stretch_stiffness/plate_bending 0.29 stretch_stiffness/friction 0.09 shear_stiffness/plate_bending -0.23 shear_stiffness/friction 0.27 plate_bending/friction 0.10"
 parameters:
   stretch_stiffness: 111.76418842929773    # N/m, [1, 5000], calibrated: XPBD spring constant of an interior structural link (membrane stiffness ~ E*t); border links get half
