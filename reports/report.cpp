@@ -146,7 +146,8 @@ Curves BaselineCurves(const Context& c, const Curves& curves) {
   return out;
 }
 
-// Two figures per training backend (exposure, grasp distance), from the evaluations on it.
+// Three figures per training backend (exposure, exposure at p_T, grasp distance), from the
+// evaluations on it.
 std::vector<Figure> HeatmapFigures(const Context& c) {
   std::vector<Figure> heatmaps;
   for (const auto& [backend, by_algo] : c.groups) {
@@ -161,6 +162,7 @@ std::vector<Figure> HeatmapFigures(const Context& c) {
     }
     if (!cells.empty()) {
       heatmaps.push_back(HeatmapFigure(backend, cells, c.outline));
+      heatmaps.push_back(TargetExposureHeatmapFigure(backend, cells, c.outline));
       heatmaps.push_back(GraspHeatmapFigure(backend, cells, c.outline));
     }
   }
@@ -186,6 +188,17 @@ std::vector<Figure> PolicyFieldFigures(const Context& c, const FieldSlice& slice
         break;
       }
     }
+  }
+  return figures;
+}
+
+// One value-line figure per run that has value_line.csv (`retractbench diagnose value-line`).
+std::vector<Figure> ValueLineFigures(const Context& c) {
+  std::vector<Figure> figures;
+  for (const RunRecord& r : c.runs) {
+    if (!r.value_line) continue;
+    figures.push_back(ValueLineFigure("value_line-" + r.name, "Critic and policy on the line to p_T, " + r.name,
+                                      *r.value_line));
   }
   return figures;
 }
@@ -220,7 +233,13 @@ void CopyRunInputs(const Context& c, const fs::path& out_dir) {
     for (const auto& [backend, e] : r.evaluations) files.push_back("evaluation-" + backend + ".json");
     for (const auto& [backend, e] : r.validations) files.push_back("validation-" + backend + ".json");
     if (r.policy_field) files.push_back("policy_field.csv");
+    if (r.value_line) files.push_back("value_line.csv");
     if (fs::is_regular_file(r.dir / "timing.csv")) files.push_back("timing.csv");
+    // The per-update diagnostics and checkpoint selection's files, where a run has them (the
+    // selection table reads the latter; docs/suite.md "Checkpoint selection").
+    if (fs::is_regular_file(r.dir / "diagnostics.csv")) files.push_back("diagnostics.csv");
+    for (const auto& [backend, e] : r.selected_evaluations) files.push_back("selected-evaluation-" + backend + ".json");
+    if (fs::is_regular_file(r.dir / ("selection-" + r.backend + ".json"))) files.push_back("selection-" + r.backend + ".json");
     if (r.montage && framed.insert(r.algo).second) files.push_back(fs::path("frames") / "montage.png");
     for (const fs::path& f : files) {
       fs::create_directories((to / f).parent_path());
@@ -277,6 +296,12 @@ ReportSummary WriteReport(const fs::path& runs_dir, const fs::path& out_dir,
     const std::string w = RenderFigure(f, figures, options.gnuplot);
     if (!w.empty()) summary.warnings.push_back(w);
   }
+  // Only runs with the diagnostic's file have these: every other report is as it was.
+  const std::vector<Figure> value_lines = ValueLineFigures(c);
+  for (const Figure& f : value_lines) {
+    const std::string w = RenderFigure(f, figures, options.gnuplot);
+    if (!w.empty()) summary.warnings.push_back(w);
+  }
 
   const Table efficiency = SampleEfficiencyTable(c, curves), ate = AteTable(c),
               transfer = TransferTable(c), speed = SpeedTable(c), suite_time = SuiteTimeTable(c),
@@ -291,6 +316,9 @@ ReportSummary WriteReport(const fs::path& runs_dir, const fs::path& out_dir,
   // Only a suite with variants has this table: every other report is as it was.
   const Table variants = VariantsTable(c, curves);
   if (!variants.rows.empty()) WriteTable(variants, tables);
+  // Only runs with checkpoint selection have this one.
+  const Table selection = SelectionTable(c);
+  if (!selection.rows.empty()) WriteTable(selection, tables);
 
   // index.html. No absolute paths in it: the same runs give the same page wherever they are.
   std::vector<HtmlSection> sections;
@@ -305,8 +333,9 @@ ReportSummary WriteReport(const fs::path& runs_dir, const fs::path& out_dir,
   for (const Figure& f : curve_figures) lc += FigureHtml(f, "figures/");
   for (const Figure& f : heatmaps) hm += FigureHtml(f, "figures/");
   sections.push_back({"Learning curves", lc + TableHtml(efficiency, "tables/") + TableHtml(training, "tables/")});
-  sections.push_back({"Tumour exposure", hm + TableHtml(ate, "tables/") + TableHtml(grasp, "tables/") +
-                                                TableHtml(evaluations, "tables/")});
+  sections.push_back({"Tumour exposure", hm + TableHtml(ate, "tables/") +
+                                                (selection.rows.empty() ? "" : TableHtml(selection, "tables/")) +
+                                                TableHtml(grasp, "tables/") + TableHtml(evaluations, "tables/")});
   if (!variants.rows.empty() || !variant_figures.empty()) {
     std::string v;
     for (const Figure& f : variant_figures) v += FigureHtml(f, "figures/");
@@ -320,6 +349,11 @@ ReportSummary WriteReport(const fs::path& runs_dir, const fs::path& out_dir,
     std::string pf;
     for (const Figure& f : fields) pf += FigureHtml(f, "figures/");
     sections.push_back({"Policy fields", pf + TableHtml(field_table, "tables/")});
+  }
+  if (!value_lines.empty()) {
+    std::string d = Paragraph("From value_line.csv in the run folders (retractbench diagnose value-line).");
+    for (const Figure& f : value_lines) d += FigureHtml(f, "figures/");
+    sections.push_back({"Diagnostics", d});
   }
   sections.push_back({"Episode frames", frames_html.empty()
                                             ? Paragraph("No run has frames/montage.png.")

@@ -41,8 +41,27 @@ SuiteTaskOptions ParseTaskOptions(const YamlMap& t) {
   }
   if (t.Has("step_mm")) o.step = t.Number("step_mm", 0.01, 10) * 1e-3;
   if (t.Has("slip_strain")) o.slip_strain = t.Number("slip_strain", 0.01, 50);
+  if (t.Has("success_mm")) o.success_distance = t.Number("success_mm", 0.1, 50) * 1e-3;
+  if (t.Has("observation_split")) o.observation_split = t.Boolean("observation_split", false);
+  if (t.Has("action_branches")) {
+    const std::string b = t.String("action_branches");
+    if (b != "axes" && b != "joint") {
+      throw Error(t.Where("action_branches") + ": expected axes or joint, got '" + ShownText(b) + "'");
+    }
+    o.joint_actions = b == "joint";
+  }
+  if (t.Has("grasped_start_share")) {
+    o.grasped_start_share = t.Number("grasped_start_share", 0, 1);
+    if (!(*o.grasped_start_share > 0)) {
+      throw Error(t.Where("grasped_start_share") + ": expected a share in (0, 1], got 0 (leave the key out instead)");
+    }
+  }
   t.RejectUnknownKeys();
-  if (o.empty()) throw Error(t.Where("observation_units") + ": expected at least one of observation_units, step_mm, slip_strain");
+  if (o.empty()) {
+    throw Error(t.Where("observation_units") +
+                ": expected at least one of observation_units, step_mm, slip_strain, success_mm, "
+                "observation_split, action_branches, grasped_start_share");
+  }
   return o;
 }
 
@@ -86,20 +105,24 @@ void ParseVariants(const YamlMap& vars, SuiteConfig* s) {
       }
       changes.push_back("overrides " + Flow(overrides->node()));
     }
+    // Task options first: grasped starts make a ppo variant read demonstrations.
+    std::string task_change;
+    if (auto task = v.OptionalMap("task")) {
+      alg.task = ParseTaskOptions(*task);
+      task_change = "task " + Flow(task->node());
+    }
     if (v.Has("demos")) {
       alg.demos_path = DataRelative(v.String("demos"));
       if (!std::filesystem::is_regular_file(alg.demos_path)) {
         throw Error(v.Where("demos") + ": no such file: " + alg.demos_path.string());
       }
-      if (!alg.options.gail.enabled && !alg.options.behavioral_cloning.enabled) {
-        throw Error(v.Where("demos") + ": the variant's algorithm uses no demonstrations (no gail signal or behavioral_cloning)");
+      if (!alg.uses_demos()) {
+        throw Error(v.Where("demos") + ": the variant's algorithm uses no demonstrations (no gail signal, "
+                    "behavioral_cloning or task.grasped_start_share)");
       }
       changes.push_back("demos " + v.String("demos"));
     }
-    if (auto task = v.OptionalMap("task")) {
-      alg.task = ParseTaskOptions(*task);
-      changes.push_back("task " + Flow(task->node()));
-    }
+    if (!task_change.empty()) changes.push_back(task_change);
     v.RejectUnknownKeys();
     if (changes.empty()) {
       throw Error(vars.Where(name) + ": the variant changes nothing (expected overrides, demos or task)");
@@ -111,17 +134,37 @@ void ParseVariants(const YamlMap& vars, SuiteConfig* s) {
 
 }  // namespace
 
+bool SuiteAlgorithm::uses_demos() const {
+  return options.gail.enabled || options.behavioral_cloning.enabled || task.grasped_start_share.has_value();
+}
+
 bool SuiteTaskOptions::IsValid(std::string* why) const {
   const double scale = observation_scale.value_or(1);
   return valid::That(why, scale == 1 || scale == 100 || scale == 1000, "observation_units",
                      "1, 100 or 1000 units per m (m, cm, mm), got " + valid::Shown(scale)) &&
          valid::InRange(why, "step_mm", step.value_or(1e-3) * 1e3, 0.01, 10.0) &&
-         valid::InRange(why, "slip_strain", slip_strain.value_or(1.0), 0.01, 50.0);
+         valid::InRange(why, "slip_strain", slip_strain.value_or(1.0), 0.01, 50.0) &&
+         valid::InRange(why, "success_mm", success_distance.value_or(2e-3) * 1e3, 0.1, 50.0) &&
+         valid::That(why, grasped_start_share.value_or(1) > 0 && grasped_start_share.value_or(1) <= 1,
+                     "grasped_start_share", "a share in (0, 1], got " + valid::Shown(grasped_start_share.value_or(1)));
+}
+
+std::vector<std::string> SuiteEvaluation::On(const std::string& training,
+                                             const std::vector<std::string>& suite_backends) const {
+  if (backends.empty()) return all_backends ? suite_backends : std::vector<std::string>{training};
+  std::vector<std::string> on{training};
+  for (const std::string& b : backends) {
+    if (b != training) on.push_back(b);
+  }
+  return on;
 }
 
 bool SuiteEvaluation::IsValid(std::string* why) const {
   return valid::InRange(why, "grid", nx, 1, 100) && valid::InRange(why, "grid", ny, 1, 100) &&
-         valid::InRange(why, "repetitions", repetitions, 1, 100);
+         valid::InRange(why, "repetitions", repetitions, 1, 100) &&
+         valid::InRange<std::int64_t>(why, "checkpoint_every", checkpoint_every, 1000, 1'000'000'000'000) &&
+         valid::That(why, select == CheckpointSelect::kFinal || validation, "select",
+                     "final unless validation is true (best-validation chooses on the validation starts)");
 }
 
 bool SuiteConfig::IsValid(std::string* why) const {
@@ -180,6 +223,7 @@ void SuiteTaskOptions::ApplyTo(Scene* scene) const {
   if (observation_scale) scene->task.observation_scale = *observation_scale;
   if (step) scene->task.step = *step;
   if (slip_strain) scene->task.slip_strain = *slip_strain;
+  if (success_distance) scene->task.success_distance = *success_distance;
 }
 
 std::filesystem::path SuitePath(const std::string& preset_or_file) {
@@ -261,15 +305,44 @@ SuiteConfig LoadSuite(const std::filesystem::path& path) {
     }
     s.evaluation.nx = int(grid[0]);
     s.evaluation.ny = int(grid[1]);
-    const std::string on = ev->String("backends", "all");
-    if (on != "all" && on != "training") {
-      throw Error(ev->Where("backends") + ": expected all or training, got \"" + on + "\"");
+    if (ev->Has("backends") && ev->node()["backends"].IsSequence()) {
+      s.evaluation.backends = ev->Strings("backends");
+      std::set<std::string> listed;
+      for (const std::string& b : s.evaluation.backends) {
+        if (!IsBackendName(b)) {
+          throw Error(ev->Where("backends") + ": unknown backend '" + b + "' (expected " + BackendNamesText() + ")");
+        }
+        if (!listed.insert(b).second) throw Error(ev->Where("backends") + ": '" + b + "' listed twice");
+      }
+      if (s.evaluation.backends.empty()) throw Error(ev->Where("backends") + ": expected at least one backend");
+    } else {
+      const std::string on = ev->String("backends", "all");
+      if (on != "all" && on != "training") {
+        throw Error(ev->Where("backends") + ": expected all, training or a list of backends, got \"" + on + "\"");
+      }
+      s.evaluation.all_backends = on == "all";
     }
-    s.evaluation.all_backends = on == "all";
     s.evaluation.greedy = ev->Boolean("greedy", false);
     s.evaluation.repetitions = ev->Integer("repetitions", 1, 100, 1);
     s.evaluation.validation = ev->Boolean("validation", false);
+    const std::string select = ev->String("select", "final");
+    if (select != "final" && select != "best-validation") {
+      throw Error(ev->Where("select") + ": expected final or best-validation, got \"" + select + "\"");
+    }
+    s.evaluation.select = select == "final" ? CheckpointSelect::kFinal : CheckpointSelect::kBestValidation;
+    if (s.evaluation.select == CheckpointSelect::kBestValidation && !s.evaluation.validation) {
+      throw Error(ev->Where("select") + ": best-validation needs validation: true");
+    }
+    const double every = ev->Number("checkpoint_every", 1000, 1e12, 250000);
+    if (every != static_cast<double>(static_cast<std::int64_t>(every))) {
+      throw Error(ev->Where("checkpoint_every") + ": expected a whole number of env steps");
+    }
+    s.evaluation.checkpoint_every = static_cast<std::int64_t>(every);
     ev->RejectUnknownKeys();
+  }
+  // The checkpoints to choose among are kept by the training itself (it changes no number).
+  if (s.evaluation.select == CheckpointSelect::kBestValidation) {
+    for (SuiteAlgorithm& a : s.algorithms) a.options.keep_checkpoint_every = s.evaluation.checkpoint_every;
   }
   root.RejectUnknownKeys();
   CheckValid(s, path.string());  // every key was checked above with its line; this is the rest

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -65,6 +66,69 @@ TEST(Train, SameSeedGivesBitIdenticalMetrics) {
   EXPECT_NE(ReadFile(a / "episodes.csv"), ReadFile(c / "episodes.csv"));
 }
 
+std::uint64_t Fnv1a(const std::string& s) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+// The defaults train as they always did: the metrics of three short CartPole runs (PPO, GAIL
+// with and without normalisation) hash to the values main's code gave at 7eaa79b, before the
+// update diagnostics, the logit reward and the penalty modes existed. A change here means every
+// committed run folder would train differently; if it is intended, say so and update the hashes.
+TEST(Train, DefaultsGiveTheNumbersTheyAlwaysGave) {
+  struct Expected {
+    bool gail, normalize;
+    std::uint64_t episodes, updates;
+    double final_mean_return;
+  };
+  for (const Expected& e : {Expected{false, false, 0xa55f23e9483819dull, 0x11ff07b087bfba61ull, 21.399999999999999},
+                            Expected{true, true, 0x2b980b161861c77dull, 0x83462171bfc16036ull, 23.100000000000001},
+                            Expected{true, false, 0x6df515925461c0a7ull, 0x341433eecc144774ull, 27.850000000000001}}) {
+    SCOPED_TRACE(std::string(e.gail ? "gail" : "ppo") + (e.normalize ? ", normalize" : ""));
+    TrainOptions o = Quick(e.gail);
+    o.normalize = e.normalize;
+    const fs::path dir = Scratch("defaults");
+    CartPole env;
+    const TrainResult r = Train(o, env, &Demos(), dir);
+    EXPECT_EQ(Fnv1a(ReadFile(dir / "episodes.csv")), e.episodes);
+    EXPECT_EQ(Fnv1a(ReadFile(dir / "updates.csv")), e.updates);
+    EXPECT_EQ(r.final_mean_return, e.final_mean_return);
+  }
+}
+
+TEST(Train, KeepCheckpointEveryKeepsTheFirstOfEachIntervalAndChangesNoNumber) {
+  const fs::path plain = Scratch("keep_plain"), kept = Scratch("keep_every");
+  CartPole env;
+  TrainOptions o = Quick(false);
+  o.keep_checkpoints = 1;
+  Train(o, env, nullptr, plain);
+  o.keep_checkpoint_every = 1000;
+  Train(o, env, nullptr, kept);
+  EXPECT_EQ(ReadFile(kept / "episodes.csv"), ReadFile(plain / "episodes.csv"));
+  EXPECT_EQ(ReadFile(kept / "updates.csv"), ReadFile(plain / "updates.csv"));
+  std::vector<long long> steps;
+  for (const auto& e : fs::directory_iterator(kept / "checkpoints"))
+    steps.push_back(std::stoll(e.path().stem().string().substr(5)));
+  std::sort(steps.begin(), steps.end());
+  // Checkpoints come every 500 steps at an episode's end: the first of [0, 1000), [1000, 2000)
+  // and [2000, 3000) stay, beside the newest (the final one at 3000).
+  ASSERT_EQ(steps.size(), 4u);
+  EXPECT_GE(steps[0], 500);
+  EXPECT_LT(steps[0], 1000);
+  EXPECT_GE(steps[1], 1000);
+  EXPECT_LT(steps[1], 1500);  // the first past 1000: the checkpoint after it came 500 steps later
+  EXPECT_GE(steps[2], 2000);
+  EXPECT_LT(steps[2], 2500);
+  EXPECT_EQ(steps[3], 3000);
+  int plain_count = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(plain / "checkpoints")) ++plain_count;
+  EXPECT_EQ(plain_count, 1);
+}
+
 class ResumeTest : public ::testing::TestWithParam<bool> {};
 
 TEST_P(ResumeTest, KilledAndResumedEqualsUninterrupted) {
@@ -87,6 +151,7 @@ TEST_P(ResumeTest, KilledAndResumedEqualsUninterrupted) {
   EXPECT_EQ(resumed.steps, ref.steps);
   EXPECT_EQ(ReadFile(cut / "episodes.csv"), ReadFile(full / "episodes.csv"));
   EXPECT_EQ(ReadFile(cut / "updates.csv"), ReadFile(full / "updates.csv"));
+  EXPECT_EQ(ReadFile(cut / "diagnostics.csv"), ReadFile(full / "diagnostics.csv"));
   // A finished run returns at once with the same result.
   const TrainResult again = Train(o, env, &Demos(), cut);
   EXPECT_EQ(again.final_mean_return, ref.final_mean_return);
@@ -129,6 +194,35 @@ std::string Saved(const PpoTrainer& t) {
   CheckpointWriter w;
   t.Save(w);
   return w.Finish();
+}
+
+TEST(Train, KeepCheckpointsAtKeepsChosenStepsWithoutChangingTheNumbers) {
+  const fs::path a = Scratch("keep_a"), b = Scratch("keep_b");
+  CartPole env;
+  TrainOptions o = Quick(false);
+  o.keep_checkpoints = 1;
+  Train(o, env, nullptr, a);
+  o.keep_checkpoints_at = {1000, 2000};
+  Train(o, env, nullptr, b);
+  EXPECT_EQ(ReadFile(a / "episodes.csv"), ReadFile(b / "episodes.csv"));
+  EXPECT_EQ(ReadFile(a / "updates.csv"), ReadFile(b / "updates.csv"));
+  EXPECT_EQ(ReadFile(a / "config.yaml").find("keep_checkpoints_at"), std::string::npos);
+  EXPECT_NE(ReadFile(b / "config.yaml").find("keep_checkpoints_at: [1000, 2000]"), std::string::npos);
+  auto steps = [](const fs::path& run) {
+    std::vector<long long> v;
+    for (const auto& e : fs::directory_iterator(run / "checkpoints")) v.push_back(std::stoll(e.path().stem().string().substr(5)));
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  const std::vector<long long> plain = steps(a), kept = steps(b);
+  ASSERT_EQ(plain.size(), 1u);
+  EXPECT_EQ(plain.back(), 3000);
+  // The first checkpoint at or after each chosen step, and the newest.
+  ASSERT_EQ(kept.size(), 3u);
+  EXPECT_GE(kept[0], 1000);
+  EXPECT_LT(kept[0], 1000 + 500 + 500);  // an interval and at most an episode later
+  EXPECT_GE(kept[1], 2000);
+  EXPECT_EQ(kept[2], 3000);
 }
 
 TEST(Checkpoint, RoundTripRestoresEverything) {

@@ -33,7 +33,8 @@ std::string Edit(const std::string& text, const std::string& from, const std::st
 
 TEST(SuiteConfig, PaperPresetIsThePapersProtocol) {
   const SuiteConfig s = LoadSuite(SuitePath("paper"));
-  EXPECT_EQ(s.backends, (std::vector<std::string>{"xpbd", "simbody"}));
+  EXPECT_EQ(s.backends, (std::vector<std::string>{"xpbd"}));  // trained on the PBD backend
+  EXPECT_EQ(s.evaluation.On("xpbd", s.backends), (std::vector<std::string>{"xpbd", "bullet", "simbody"}));
   EXPECT_EQ(s.seeds, (std::vector<std::uint64_t>{0, 1, 2}));
   EXPECT_EQ(s.steps, 4'000'000);
   ASSERT_EQ(s.algorithms.size(), 2u);
@@ -45,10 +46,28 @@ TEST(SuiteConfig, PaperPresetIsThePapersProtocol) {
   EXPECT_FALSE(s.Algorithm("ppo").options.gail.enabled);
   EXPECT_EQ(s.LoadSuiteScene().task.max_steps, 2500);
   EXPECT_EQ(s.evaluation.nx * s.evaluation.ny, 49);
-  EXPECT_TRUE(s.evaluation.all_backends);
-  EXPECT_EQ(s.Jobs().size(), 12u);
+  EXPECT_EQ(s.Jobs().size(), 6u);
   EXPECT_EQ(s.Jobs()[0].name(), "xpbd-ppo-seed0");
   EXPECT_EQ(s.Jobs()[11].name(), "simbody-gail-seed2");
+}
+
+TEST(SuiteConfig, EvaluationBackendsAreAllTrainingOrAList) {
+  const std::string q = Quick();
+  const SuiteConfig s = LoadSuite(SuitePath("quick"));  // trains on xpbd, evaluates on all three
+  EXPECT_EQ(s.evaluation.On("xpbd", s.backends), (std::vector<std::string>{"xpbd", "bullet", "simbody"}));
+  SuiteEvaluation e;
+  e.all_backends = true;
+  EXPECT_EQ(e.On("simbody", {"xpbd", "simbody"}), (std::vector<std::string>{"xpbd", "simbody"}));
+  e.all_backends = false;
+  EXPECT_EQ(e.On("simbody", {"xpbd", "simbody"}), (std::vector<std::string>{"simbody"}));
+  e.backends = {"bullet", "simbody"};  // the training backend first, listed once
+  EXPECT_EQ(e.On("simbody", {"simbody"}), (std::vector<std::string>{"simbody", "bullet"}));
+  const std::string list = "  backends: [xpbd, bullet, simbody]";
+  EXPECT_NE(ErrorOf(Edit(q, list, "  backends: [xpbd, havok]")).find("evaluation.backends: unknown backend 'havok'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Edit(q, list, "  backends: [xpbd, xpbd]")).find("'xpbd' listed twice"), std::string::npos);
+  EXPECT_NE(ErrorOf(Edit(q, list, "  backends: []")).find("at least one backend"), std::string::npos);
+  EXPECT_NE(ErrorOf(Edit(q, list, "  backends: some")).find("expected all, training or a list"), std::string::npos);
 }
 
 TEST(SuiteConfig, QuickPresetAppliesOverridesAndEpisodeLength) {
@@ -62,7 +81,7 @@ TEST(SuiteConfig, QuickPresetAppliesOverridesAndEpisodeLength) {
 TEST(SuiteConfig, BadSuitesAreRefusedWithFileLineAndKey) {
   const std::string q = Quick();
   EXPECT_NE(ErrorOf(q + "colour: red\n").find("unknown key 'colour'"), std::string::npos);
-  EXPECT_NE(ErrorOf(Edit(q, "backends: [xpbd, simbody]", "backends: [xpbd, havok]"))
+  EXPECT_NE(ErrorOf(Edit(q, "backends: [xpbd]", "backends: [xpbd, havok]"))
                 .find("unknown backend 'havok'"),
             std::string::npos);
   EXPECT_NE(ErrorOf(Edit(q, "grid: [7, 7]", "grid: [7]")).find("evaluation.grid"), std::string::npos);
@@ -103,8 +122,9 @@ TEST(SuiteVariants, EachVariantIsItsBaselinePlusItsChanges) {
       "    algorithm: ppo\n"
       "    task: {observation_units: m, step_mm: 1.0, slip_strain: 8}\n"
       "  ppo-gamma-0_995: {algorithm: ppo, overrides: {gamma: 0.995, learning_rate_schedule: constant}}\n"
-      "  gail-demos-10: {algorithm: gail, demos: demos/expert-35-first10.csv}\n"));
-  ASSERT_EQ(s.algorithms.size(), 8u);
+      "  gail-demos-10: {algorithm: gail, demos: demos/expert-35-first10.csv}\n"
+      "  ppo-success-10mm: {algorithm: ppo, task: {success_mm: 10}}\n"));
+  ASSERT_EQ(s.algorithms.size(), 9u);
   const SuiteAlgorithm& base = s.Algorithm("gail");
   EXPECT_FALSE(base.is_variant());
   EXPECT_TRUE(base.changes.empty());
@@ -142,9 +162,59 @@ TEST(SuiteVariants, EachVariantIsItsBaselinePlusItsChanges) {
   const Scene plain = s.LoadSuiteScene(s.Algorithm("ppo"));
   EXPECT_DOUBLE_EQ(plain.task.observation_scale, 100.0);
   EXPECT_DOUBLE_EQ(plain.task.step, 0.5e-3);
+  EXPECT_DOUBLE_EQ(plain.task.success_distance, 2e-3);
+  EXPECT_DOUBLE_EQ(units.task.success_distance, 2e-3);
+  const Scene wide = s.LoadSuiteScene(s.Algorithm("ppo-success-10mm"));
+  EXPECT_DOUBLE_EQ(wide.task.success_distance, 10e-3);
+  EXPECT_DOUBLE_EQ(wide.task.step, 0.5e-3);
+  EXPECT_EQ(s.Algorithm("ppo-success-10mm").changes, "task {success_mm: 10}");
 
   EXPECT_EQ(s.Algorithm("gail-demos-10").demos_path.filename(), "expert-35-first10.csv");
   EXPECT_EQ(base.demos_path, s.demos_path);
+}
+
+TEST(SuiteVariants, MechanismOptionsReachTheVariantOnly) {
+  const SuiteConfig s = LoadText(WithVariants(
+      "  ppo-split: {algorithm: ppo, task: {observation_split: true}}\n"
+      "  ppo-joint: {algorithm: ppo, task: {action_branches: joint}}\n"
+      "  ppo-axes: {algorithm: ppo, task: {action_branches: axes, observation_split: false}}\n"
+      "  ppo-grasped: {algorithm: ppo, task: {grasped_start_share: 0.25}}\n"
+      "  ppo-grasped-near: {algorithm: ppo, demos: demos/expert-35-near.csv, task: {grasped_start_share: 1}}\n"
+      "  gail-joint: {algorithm: gail, task: {action_branches: joint, observation_split: true}}\n"
+      "  ppo-keep: {algorithm: ppo, overrides: {keep_checkpoints_at: [10000, 20000]}}\n"));
+  const NetworkIo plain = s.Algorithm("ppo").task.network_io();
+  EXPECT_FALSE(plain.split || plain.joint);
+  EXPECT_TRUE(s.Algorithm("ppo-split").task.network_io().split);
+  EXPECT_FALSE(s.Algorithm("ppo-split").task.network_io().joint);
+  EXPECT_TRUE(s.Algorithm("ppo-joint").task.network_io().joint);
+  EXPECT_FALSE(s.Algorithm("ppo-axes").task.network_io().joint);
+  EXPECT_FALSE(s.Algorithm("ppo-axes").task.empty());
+  EXPECT_TRUE(s.Algorithm("gail-joint").task.network_io().split);
+  EXPECT_DOUBLE_EQ(*s.Algorithm("ppo-grasped").task.grasped_start_share, 0.25);
+  EXPECT_TRUE(s.Algorithm("ppo-grasped").uses_demos());
+  EXPECT_FALSE(s.Algorithm("ppo").uses_demos());
+  EXPECT_EQ(s.Algorithm("ppo-grasped").demos_path, s.demos_path);
+  EXPECT_EQ(s.Algorithm("ppo-grasped-near").demos_path.filename(), "expert-35-near.csv");
+  EXPECT_EQ(s.Algorithm("ppo-grasped-near").changes, "demos demos/expert-35-near.csv; task {grasped_start_share: 1}");
+  EXPECT_EQ(s.Algorithm("ppo-keep").options.keep_checkpoints_at, (std::vector<std::int64_t>{10000, 20000}));
+  EXPECT_TRUE(s.Algorithm("ppo").options.keep_checkpoints_at.empty());
+  // None of them touches the scene's constants.
+  const Scene scene = s.LoadSuiteScene(s.Algorithm("gail-joint"));
+  EXPECT_DOUBLE_EQ(scene.task.success_distance, 2e-3);
+  EXPECT_DOUBLE_EQ(scene.task.observation_scale, 100);
+
+  // Built in code, the options are checked by IsValid.
+  SuiteTaskOptions t;
+  std::string why;
+  t.grasped_start_share = 0;
+  EXPECT_FALSE(t.IsValid(&why));
+  EXPECT_NE(why.find("grasped_start_share"), std::string::npos) << why;
+  t.grasped_start_share = 1.5;
+  EXPECT_FALSE(t.IsValid(&why));
+  t = SuiteTaskOptions();
+  t.success_distance = 0;
+  EXPECT_FALSE(t.IsValid(&why));
+  EXPECT_NE(why.find("success_mm"), std::string::npos) << why;
 }
 
 TEST(SuiteVariants, JobsKeepTheBaselinesIndicesAndNameFoldersByVariant) {
@@ -199,6 +269,24 @@ TEST(SuiteVariants, BadVariantsAreRefusedWithTheirKey) {
   EXPECT_NE(error("  gail-x: {algorithm: gail, task: {tip_speed: 2}}\n").find("unknown key"), std::string::npos);
   EXPECT_NE(error("  gail-x: {algorithm: gail, task: {}}\n").find("at least one of observation_units"),
             std::string::npos);
+  for (const auto& [task, key] : std::vector<std::pair<std::string, std::string>>{
+           {"{observation_split: 2}", "task.observation_split"},
+           {"{observation_split: yes please}", "task.observation_split"},
+           {"{action_branches: diagonal}", "expected axes or joint"},
+           {"{action_branches: 27}", "expected axes or joint"},
+           {"{grasped_start_share: 0}", "task.grasped_start_share"},
+           {"{grasped_start_share: 1.5}", "task.grasped_start_share"},
+           {"{grasped_start_share: -0.1}", "task.grasped_start_share"},
+           {"{grasped_start_share: .nan}", "task.grasped_start_share"}}) {
+    const std::string e = error("  ppo-x: {algorithm: ppo, task: " + task + "}\n");
+    EXPECT_NE(e.find(key), std::string::npos) << task << ": " << e;
+  }
+  EXPECT_NE(error("  ppo-x: {algorithm: ppo, overrides: {keep_checkpoints_at: [5, 1]}}\n").find("keep_checkpoints_at"),
+            std::string::npos);
+  for (const char* radius : {"0", "0.05", "51", "-10", "ten", ".nan"}) {
+    const std::string e = error(std::string("  ppo-x: {algorithm: ppo, task: {success_mm: ") + radius + "}}\n");
+    EXPECT_NE(e.find("task.success_mm"), std::string::npos) << radius << ": " << e;
+  }
   EXPECT_NE(error("  ppo-x: {algorithm: ppo, task: {slip_strain: 0.5}}\n").find("tear_strain"), std::string::npos);
   EXPECT_NE(error("  gail-x: {algorithm: gail, demos: demos/none.csv}\n").find("no such file"), std::string::npos);
   EXPECT_NE(error("  ppo-x: {algorithm: ppo, demos: demos/expert-35.csv}\n").find("uses no demonstrations"),
@@ -238,6 +326,33 @@ TEST(SuiteVariants, ValidationNeedsAGridDisjointFromTheEvaluationGrid) {
             "");
 }
 
+TEST(SuiteConfig, CheckpointSelectionNeedsValidationAndKeepsCheckpointsOnly) {
+  const std::string v = WithVariants("  ppo-x: {algorithm: ppo, overrides: {normalize: true}}\n", true);
+  const SuiteConfig plain = LoadText(v);
+  EXPECT_EQ(plain.evaluation.select, CheckpointSelect::kFinal);
+  const SuiteConfig s =
+      LoadText(Edit(v, "  validation: true", "  validation: true\n  select: best-validation\n  checkpoint_every: 100000"));
+  EXPECT_EQ(s.evaluation.select, CheckpointSelect::kBestValidation);
+  EXPECT_EQ(s.evaluation.checkpoint_every, 100000);
+  ASSERT_EQ(s.algorithms.size(), plain.algorithms.size());
+  for (size_t i = 0; i < s.algorithms.size(); ++i) {
+    // Every job keeps its checkpoints; nothing else of the training changes.
+    EXPECT_EQ(s.algorithms[i].options.keep_checkpoint_every, 100000) << s.algorithms[i].name;
+    TrainOptions o = s.algorithms[i].options;
+    o.keep_checkpoint_every = 0;
+    EXPECT_EQ(TrainOptionsToYaml(o), TrainOptionsToYaml(plain.algorithms[i].options));
+  }
+  EXPECT_NE(ErrorOf(Edit(Quick(), "  repetitions: 1", "  repetitions: 1\n  select: best-validation"))
+                .find("best-validation needs validation: true"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Edit(v, "  validation: true", "  validation: true\n  select: best"))
+                .find("expected final or best-validation"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Edit(v, "  validation: true", "  validation: true\n  checkpoint_every: 12.5"))
+                .find("checkpoint_every"),
+            std::string::npos);
+}
+
 TEST(SuiteVariants, ScreenPresetIsOneBackendThreeSeedsWithValidation) {
   const SuiteConfig s = LoadSuite(SuitePath("screen"));
   EXPECT_EQ(s.backends, (std::vector<std::string>{"xpbd"}));
@@ -255,15 +370,17 @@ TEST(SuiteVariants, ScreenPresetIsOneBackendThreeSeedsWithValidation) {
 }
 
 // The screen's candidate at the paper's protocol: the paper preset's jobs plus the variant's.
+// The rerun (2026-12-18) trained on both backends of that date, before the paper preset moved to
+// training on xpbd alone: its xpbd jobs are the paper preset's, and it also has simbody's.
 TEST(SuiteVariants, PaperCandidatesIsThePaperProtocolWithTheChosenVariant) {
   const SuiteConfig paper = LoadSuite(SuitePath("paper"));
   const SuiteConfig s = LoadSuite("data/suites/paper-candidates.yaml");
-  EXPECT_EQ(s.backends, paper.backends);
+  EXPECT_EQ(s.backends, (std::vector<std::string>{"xpbd", "simbody"}));
   EXPECT_EQ(s.seeds, paper.seeds);
   EXPECT_EQ(s.steps, paper.steps);
   EXPECT_EQ(s.evaluation.nx, paper.evaluation.nx);
   EXPECT_EQ(s.evaluation.ny, paper.evaluation.ny);
-  EXPECT_EQ(s.evaluation.all_backends, paper.evaluation.all_backends);
+  EXPECT_TRUE(s.evaluation.all_backends);
   EXPECT_TRUE(s.evaluation.validation);
   EXPECT_EQ(s.scene_path, paper.scene_path);
   EXPECT_EQ(s.demos_path, paper.demos_path);

@@ -9,6 +9,7 @@
 #include "retractbench/reports/gnuplot.h"
 #include "retractbench/reports/heatmaps.h"
 #include "retractbench/reports/learning_curves.h"
+#include "retractbench/reports/runs.h"
 
 namespace rb {
 
@@ -66,11 +67,21 @@ FieldSlice FieldSliceOf(const SceneOutline& scene, double y_mm);
 Figure PolicyFieldFigure(const std::string& name, const std::string& title,
                          const std::string& field_csv, const FieldSlice& slice);
 
+// Like HeatmapFigure, coloured by TE at p_T: the mean TE over the seeds that reached p_T from
+// each start (blank where none did), labelled with that mean and their count.
+Figure TargetExposureHeatmapFigure(const std::string& backend,
+                                   const std::map<std::string, std::vector<HeatmapCell>, AlgoOrder>& cells,
+                                   const SceneOutline& o);
 // Like HeatmapFigure, coloured by the mean horizontal distance from the grasp to the tumour
 // (0-40 mm, bright near); cells no seed grasped from are blank.
 Figure GraspHeatmapFigure(const std::string& backend,
                           const std::map<std::string, std::vector<HeatmapCell>, AlgoOrder>& cells,
                           const SceneOutline& outline);
+
+// The value-line diagnostic of one run (value_line.csv): three panels against the distance to
+// p_T, one line per checkpoint: each signal's V, the policy's cosine to p_T, its entropy. Data:
+// NAME-<step>.csv per checkpoint.
+Figure ValueLineFigure(const std::string& name, const std::string& title, const ValueLineRecord& record);
 
 // The CSV of one heatmap panel (grid order), shared by the figure and the tests.
 std::string HeatmapCsv(const std::vector<HeatmapCell>& cells);
