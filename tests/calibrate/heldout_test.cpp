@@ -75,10 +75,9 @@ INSTANTIATE_TEST_SUITE_P(
     Refits, HeldOut,
     ::testing::Values(Fit{"xpbd", "phantom/phantom-v1.csv", "calibration/refits/xpbd.yaml"},
                       Fit{"xpbd", "phantom/phantom-40kpa-seed2.csv", "calibration/refits/xpbd-40kpa.yaml"},
-                      Fit{"xpbd", "phantom/phantom-120kpa-seed3.csv", "calibration/refits/xpbd-120kpa.yaml"},
-                      Fit{"simbody", "phantom/phantom-v1.csv", "calibration/refits/simbody.yaml"},
-                      Fit{"simbody", "phantom/phantom-40kpa-seed2.csv", "calibration/refits/simbody-40kpa.yaml"},
-                      Fit{"simbody", "phantom/phantom-120kpa-seed3.csv", "calibration/refits/simbody-120kpa.yaml"}));
+                      Fit{"xpbd", "phantom/phantom-120kpa-seed3.csv", "calibration/refits/xpbd-120kpa.yaml"}));
+// (The simbody refits of the same day were of the former simbody backend, whose parameters the
+// Simbody engine backend no longer reads; they were removed, docs/calibration.md.)
 
 }  // namespace
 }  // namespace rb
