@@ -6,7 +6,7 @@
 
 #include <chrono>
 
-#include "bullet/ellipsoid_shape.h"
+#include "ellipsoid_shape.h"
 #include "bullet/ordered_soft_world.h"
 #include "retractbench/common/error.h"
 

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <functional>
 
+#include "ellipsoid_shape.h"
 #include "xpbd/substep_loops.h"
 #include "xpbd/xpbd_sheet.h"
 #include "retractbench/backends/sheet_elasticity.h"
@@ -121,37 +122,6 @@ class OrderedSoftRigidWorld final : public btSoftRigidDynamicsWorld {
 
 btVector3 Bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
 Eigen::Vector3d Ei(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
-
-// An exact ellipsoid for GJK/EPA and the sparse distance field: the support point for direction
-// d is S^2 d / |S d| (S = diag(semi-axes)). A unit btMultiSphereShape with non-uniform local
-// scaling returns S d instead, which is a point on the ellipsoid but not the farthest one along
-// d; its distances came out too large on the kidney's flanks and the flap rested up to 2 mm
-// inside them (found by the backend conformance suite).
-class EllipsoidShape final : public btConvexInternalShape {
- public:
-  explicit EllipsoidShape(const btVector3& semi_axes) : a_(semi_axes) {
-    m_shapeType = CUSTOM_CONVEX_SHAPE_TYPE;
-    setMargin(0);
-  }
-  btVector3 localGetSupportingVertexWithoutMargin(const btVector3& d) const override {
-    const btVector3 sd = d * a_;
-    const btScalar len = sd.length();
-    if (len < SIMD_EPSILON) return btVector3(a_.x(), 0, 0);
-    return sd * a_ / len;
-  }
-  void batchedUnitVectorGetSupportingVertexWithoutMargin(const btVector3* d, btVector3* out,
-                                                         int n) const override {
-    for (int i = 0; i < n; ++i) out[i] = localGetSupportingVertexWithoutMargin(d[i]);
-  }
-  void calculateLocalInertia(btScalar mass, btVector3& inertia) const override {
-    const btVector3 a2 = a_ * a_;
-    inertia = btVector3(a2.y() + a2.z(), a2.x() + a2.z(), a2.x() + a2.y()) * (mass / 5);
-  }
-  const char* getName() const override { return "Ellipsoid"; }
-
- private:
-  btVector3 a_;  // semi-axes, m
-};
 
 class XpbdTissue final : public TissueBackend {
  public:

@@ -1,5 +1,6 @@
 #pragma once
-// An exact ellipsoid for Bullet's GJK/EPA and its sparse signed-distance field.
+// An exact ellipsoid for Bullet's GJK/EPA and its sparse signed-distance field: the kidney of
+// both backends that use Bullet's collision detection (xpbd, bullet). Private to backends/.
 #include <BulletCollision/CollisionShapes/btConvexInternalShape.h>
 
 namespace rb {
