@@ -15,11 +15,12 @@ add_library(rb_backends
   geometry.cpp
   parameters.cpp
   registry.cpp
+  settle.cpp
+  bullet_world.cpp
   xpbd/xpbd_tissue.cpp
   xpbd/xpbd_sheet.cpp
   xpbd/substep_loops.cpp
   bullet/soft_body_tissue.cpp
-  bullet/ordered_soft_world.cpp
   simbody/sheet_forces.cpp
 )
 # The Simbody backend's force loops (simbody/sheet_forces.cpp) vectorise only where GCC may

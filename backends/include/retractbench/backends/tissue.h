@@ -40,6 +40,15 @@ struct SettleReport {
   int steps = 0;
 };
 
+class TissueBackend;
+
+// Settle() for a backend that settles by stepping from where it is (xpbd, bullet): environment
+// steps with nothing grasped until at least `min_s` of simulated time has passed and then the
+// kinetic energy stays below `ke_rest` (J) for 30 consecutive steps, or until `max_s` (s). The end
+// state with zero velocities and time 0 is the rest state: written to *rest and restored.
+SettleReport SettleByStepping(TissueBackend& backend, double ke_rest, double min_s, double max_s,
+                              TissueState* rest);
+
 class TissueBackend {
  public:
   virtual ~TissueBackend() = default;
