@@ -18,9 +18,11 @@ std::vector<ParameterSpec> BulletParameterSpecs() {
        "share of a link's length error removed per solver pass)"},
       {"klst_shear", "1", 1e-3, 1, 0.5, true, false, "kLST of the material on the diagonal links"},
       {"klst_bend", "1", 1e-3, 1, 0.1, true, false,
-       "kLST of the material on the bending links of btSoftBody::generateBendingConstraints(2) "
-       "(every pair of nodes two links apart)"},
-      {"kdf", "1", 1e-3, 1, 0.05, true, false,
+       "kLST of the material on the bending links of btSoftBody::generateBendingConstraints "
+       "(every pair of nodes up to bending_distance links apart)"},
+      // Not fitted: the phantom is frictionless, and a fitted kDF of 0.17 left a node caught after
+      // the conformance suite's drag-and-release (strain 2.0; docs/backends.md).
+      {"kdf", "1", 1e-3, 1, 0.05, false, false,
        "kDF, Bullet's dynamic friction coefficient against kidney and tumour (whose own friction "
        "is 1): a sliding contact removes this share of a node's tangential motion per pass; "
        "below kDF times the normal motion the node sticks"},
@@ -31,6 +33,10 @@ std::vector<ParameterSpec> BulletParameterSpecs() {
        "kKHR, Bullet's contact hardness against static colliders: the share of a node's depth "
        "below the margin that a contact pushes back per pass (0: resting nodes stay still; "
        "above 0 they creep out to where contact is lost and fall back, docs/backends.md)"},
+      {"bending_distance", "1", 2, 6, 2, false, true,
+       "distance of btSoftBody::generateBendingConstraints: a bending link joins every pair of "
+       "nodes up to this many links apart (2: two-hop links only; longer links resist bending "
+       "at the scale of a fold)"},
       {"piterations", "1", 1, 50, 1, false, true,
        "piterations, Bullet's position-solver passes (links, then contacts) per Bullet step; "
        "above 1 resting nodes may creep (with stiffer links they did, docs/backends.md)"},
@@ -166,7 +172,7 @@ class SoftBodyTissue final : public TissueBackend {
     bend->m_kLST = params_.Get("klst_bend");
     for (const FlapLink& l : lattice_.stretch) body->appendLink(l.a, l.b, stretch, false);
     for (const FlapLink& l : lattice_.shear) body->appendLink(l.a, l.b, shear, false);
-    body->generateBendingConstraints(2, bend);
+    body->generateBendingConstraints(params_.GetInt("bending_distance"), bend);
 
     btSoftBody::Config& cfg = body->m_cfg;
     cfg.piterations = params_.GetInt("piterations");

@@ -2,6 +2,8 @@
 # (and "before") of `retractbench calibrate --backend bullet`. Bullet's kLST and kDF have no
 # physical unit and no conversion from a datasheet (docs/backends.md), so these are the values
 # chosen by hand to pass the conformance suite and the scripted expert, not fitted to anything.
+# Bending links up to 4 links apart (4 Bullet steps per environment step): the structure the
+# phantom-v1 fits chose (docs/calibration.md, "The engine backends on equilibria").
 backend: bullet
 provenance: "hand-set (not calibrated): the values of data/calibration/bullet.yaml before any fit"
 parameters:
@@ -11,6 +13,7 @@ parameters:
   kdf: 0.05
   kdp: 0.01
   kkhr: 0
+  bending_distance: 4
   piterations: 1
   bullet_steps: 4
   margin_mm: 1.5

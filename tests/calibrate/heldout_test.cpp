@@ -1,4 +1,4 @@
-// The calibration holds on phantoms it was not tuned on, on both backends: the fits committed for
+// The calibration holds on phantoms it was not tuned on, on every backend with fits: the fits committed for
 // phantoms of other stiffnesses (data/phantom/phantom-40kpa-seed2.csv, phantom-120kpa-seed3.csv,
 // made by `retractbench phantom synthesize --youngs-kpa 40 --seed 2` and `--youngs-kpa 120 --seed
 // 3`; the fits in data/calibration/heldout/, each written by `retractbench calibrate` from the
@@ -62,11 +62,12 @@ INSTANTIATE_TEST_SUITE_P(
                       Fit{"xpbd", "phantom/phantom-40kpa-seed2.csv", "calibration/heldout/xpbd-40kpa.yaml"},
                       Fit{"xpbd", "phantom/phantom-120kpa-seed3.csv", "calibration/heldout/xpbd-120kpa.yaml"}));
 
-// The Simbody engine backend (2026-12-22) has its phantom-v1 fit; its held-out fits are not
-// made yet (docs/calibration.md), and the old backend's were removed rather than kept stale.
+// The Simbody engine backend's fits (2026-12-22), each from the hand-set start on equilibria.
 INSTANTIATE_TEST_SUITE_P(
     Simbody, HeldOut,
-    ::testing::Values(Fit{"simbody", "phantom/phantom-v1.csv", "calibration/simbody.yaml"}));
+    ::testing::Values(Fit{"simbody", "phantom/phantom-v1.csv", "calibration/simbody.yaml"},
+                      Fit{"simbody", "phantom/phantom-40kpa-seed2.csv", "calibration/heldout/simbody-40kpa.yaml"},
+                      Fit{"simbody", "phantom/phantom-120kpa-seed3.csv", "calibration/heldout/simbody-120kpa.yaml"}));
 
 // The refits made on quasi-static equilibria with Ceres's LM (docs/calibration.md, "Fits on
 // equilibria"), replayed with the equilibrium hold their provenance names. Not shipped: the
