@@ -23,6 +23,7 @@ bool PhantomOptions::IsValid(std::string* why) const {
   }
   return valid::Positive(why, "element_size", element_size, 0.1) &&
          valid::Positive(why, "max_increment", max_increment, 0.1) &&
+         valid::InRange(why, "max_halvings", max_halvings, 0, 20) &&
          valid::InRange(why, "noise_sigma", noise_sigma, 0.0, 0.1);
 }
 
@@ -76,11 +77,30 @@ ShellFem MakePhantomFem(const Scene& scene, const PhantomOptions& options) {
   return fem;
 }
 
+namespace {
+std::string Failure(const std::string& what, const ShellSolveReport& r) {
+  return "phantom synthesize: the FEM did not converge (" + what + ", " + std::to_string(r.iterations) +
+         " iterations, largest residual force " + std::to_string(r.max_force * 1e6) + " uN: " + r.failure + ")";
+}
+
+}  // namespace
+
+int MovePhantomGrasp(ShellFem& fem, const std::vector<Eigen::Vector3d>& rest, const std::vector<int>& grasped,
+                     const Eigen::Vector3d& from, const Eigen::Vector3d& to, int halvings) {
+  const std::vector<Eigen::Vector3d> start = fem.positions();
+  for (int i : grasped) fem.Fix(i, rest[i] + to);
+  const ShellSolveReport r = fem.Solve();
+  if (r.converged) return 1;
+  if (halvings == 0) throw Error(Failure("retraction, after halving the increment", r));
+  fem.set_positions(start);
+  const Eigen::Vector3d mid = 0.5 * (from + to);
+  return MovePhantomGrasp(fem, rest, grasped, from, mid, halvings - 1) +
+         MovePhantomGrasp(fem, rest, grasped, mid, to, halvings - 1);
+}
+
 void SolvePhantom(ShellFem& fem, const std::string& what) {
   const ShellSolveReport r = fem.Solve();
-  if (!r.converged)
-    throw Error("phantom synthesize: the FEM did not converge (" + what + ", " + std::to_string(r.iterations) +
-                " iterations, largest residual force " + std::to_string(r.max_force * 1e6) + " uN)");
+  if (!r.converged) throw Error(Failure(what, r));
 }
 
 std::vector<int> PhantomGraspNodes(const ShellFem& fem, const Eigen::Vector2d& point, double capture_radius) {
@@ -106,9 +126,9 @@ std::vector<Eigen::Vector3d> RunPhantomGrasp(ShellFem& fem, const std::vector<Ei
     const int increments = std::max(1, static_cast<int>(std::ceil((target - done).norm() / options.max_increment - 1e-9)));
     const Eigen::Vector3d from = done;
     for (int s = 1; s <= increments; ++s) {
-      done = from + (target - from) * (static_cast<double>(s) / increments);
-      for (int i : grasped) fem.Fix(i, rest[i] + done);
-      SolvePhantom(fem, "retraction");
+      const Eigen::Vector3d next = from + (target - from) * (static_cast<double>(s) / increments);
+      MovePhantomGrasp(fem, rest, grasped, done, next, options.max_halvings);
+      done = next;
     }
     displacements.push_back(target);
     if (at_step) at_step(k);

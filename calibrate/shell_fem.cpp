@@ -17,7 +17,9 @@ bool ShellFemOptions::IsValid(std::string* why) const {
          valid::Positive(why, "contact_stiffness", contact_stiffness, 1e15) &&
          valid::InRange(why, "max_iterations", max_iterations, 1, 1'000'000) &&
          valid::Positive(why, "step_tolerance", step_tolerance, 1.0) &&
-         valid::Positive(why, "relative_force_tolerance", relative_force_tolerance, 1.0);
+         valid::Positive(why, "relative_force_tolerance", relative_force_tolerance, 1.0) &&
+         valid::That(why, min_stencil_ratio >= 0 && min_stencil_ratio < 1, "min_stencil_ratio",
+                     "a number in [0, 1), got " + valid::Shown(min_stencil_ratio));
 }
 
 bool ShellMaterial::IsValid(std::string* why) const {
@@ -150,10 +152,17 @@ ShellFem::ShellFem(int nu, int nv, Eigen::Vector2d material_min, Eigen::Vector2d
         }
       }
       const Eigen::LLT<Eigen::Matrix3d> llt(m);
-      stencils_.push_back({Index(iu, iv), FundamentalForm<double>(p, hu_, hv_),
-                           Eigen::Matrix3d(llt.matrixU())});
+      stencils_.push_back({Index(iu, iv), FundamentalForm<double>(p, hu_, hv_), Eigen::Matrix3d(llt.matrixU()),
+                           (p[5] - p[3]).norm(), (p[7] - p[1]).norm(), xu.cross(xv).norm() / (xu.norm() * xv.norm())});
     }
   }
+}
+
+bool ShellFem::Folded(const Stencil& s, const Eigen::Vector3d* p) const {
+  const double r = options_.min_stencil_ratio;
+  const Eigen::Vector3d du = p[5] - p[3], dv = p[7] - p[1];
+  const double lu = du.norm(), lv = dv.norm();
+  return lu < r * s.chord_u || lv < r * s.chord_v || du.cross(dv).norm() < r * s.sine * lu * lv;
 }
 
 Eigen::Vector2d ShellFem::Material(int node) const {
@@ -266,18 +275,21 @@ double ShellFem::Gradient(const std::vector<Eigen::Vector3d>& x, std::vector<dou
     int nodes[9];
     for (int dv = -1; dv <= 1; ++dv)
       for (int du = -1; du <= 1; ++du) nodes[(dv + 1) * 3 + du + 1] = Index(iu + du, iv + dv);
+    Eigen::Vector3d p[9];
+    for (int k = 0; k < 9; ++k) p[k] = x[nodes[k]];
+    // Folded back at the node: the stencil no longer sees the bend (n . x_uu of a hairpin is
+    // ~0, and its normal flips), so without this the sheet could crease there for free.
+    if (Folded(s, p)) return inf;
     if (!g) {
-      Eigen::Vector3d p[9];
-      for (int k = 0; k < 9; ++k) p[k] = x[nodes[k]];
       const Eigen::Vector3d r = s.l_t * (FundamentalForm<double>(p, hu_, hv_) - s.b_ref);
       if (!r.allFinite()) return inf;
       energy += 0.5 * r.squaredNorm();
       continue;
     }
-    Vec3<Jet27> p[9];
+    Vec3<Jet27> pj[9];
     for (int k = 0; k < 9; ++k)
-      for (int c = 0; c < 3; ++c) p[k][c] = Jet27(x[nodes[k]][c], 3 * k + c);
-    const Vec3<Jet27> r = s.l_t.cast<Jet27>() * (FundamentalForm<Jet27>(p, hu_, hv_) - s.b_ref.cast<Jet27>());
+      for (int c = 0; c < 3; ++c) pj[k][c] = Jet27(x[nodes[k]][c], 3 * k + c);
+    const Vec3<Jet27> r = s.l_t.cast<Jet27>() * (FundamentalForm<Jet27>(pj, hu_, hv_) - s.b_ref.cast<Jet27>());
     Eigen::Matrix<double, 3, 27> jac;
     Eigen::Vector3d rv;
     for (int i = 0; i < 3; ++i) {
@@ -366,7 +378,10 @@ ShellSolveReport ShellFem::Solve() {
     triplets.clear();
     const bool exact_bending = report.iterations >= kExactBendingAfter;
     report.energy = Gradient(x_, &g, &triplets, false, exact_bending);
-    if (!std::isfinite(report.energy)) throw Error("shell FEM: the start state has an inverted element");
+    if (!std::isfinite(report.energy)) {
+      report.failure = "the start state has an inverted triangle or a folded bending stencil";
+      break;
+    }
     Eigen::VectorXd gr(n);
     for (int k = 0; k < 3 * size(); ++k)
       if (dof[k] >= 0) gr[dof[k]] = g[k];
@@ -393,7 +408,8 @@ ShellSolveReport ShellFem::Solve() {
       // stiffness, so even a 1e-10 relative shift turned Newton into a slow linear iteration.
       scale = hess.diagonal().cwiseAbs().maxCoeff();
       const double limit = project ? scale : 1e-10 * scale;
-      for (double shift = project ? regularisation : 0; shift <= limit; shift = std::max(shift * 100, 1e-14 * scale)) {
+      // (The carried-over shift is capped at this iteration's limit: the scale can shrink.)
+      for (double shift = project ? std::min(regularisation, limit) : 0; shift <= limit; shift = std::max(shift * 100, 1e-14 * scale)) {
         Eigen::SparseMatrix<double> shifted = hess;
         for (int k = 0; k < n; ++k) shifted.coeffRef(k, k) += shift;
         solver.compute(shifted);
@@ -405,7 +421,10 @@ ShellSolveReport ShellFem::Solve() {
       }
       if (step.size() == n) break;
     }
-    if (step.size() != n) throw Error("shell FEM: no descent direction");
+    if (step.size() != n) {
+      report.failure = "no descent direction";
+      break;
+    }
     // Backtracking (Armijo) line search on the exact energy.
     const double slope = step.dot(gr);
     double alpha = 1;
@@ -438,6 +457,8 @@ ShellSolveReport ShellFem::Solve() {
       break;
     }
   }
+  if (!report.converged && report.failure.empty())
+    report.failure = report.iterations >= options_.max_iterations ? "iteration limit" : "the line search stalled";
   return report;
 }
 

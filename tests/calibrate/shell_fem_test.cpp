@@ -85,5 +85,72 @@ TEST(ShellFem, PhantomMarkersConvergeUnderMeshRefinement) {
   EXPECT_LT(d12, 0.6e-3) << "the 3.5 mm grid is within 0.6 mm of the shipped 2.5 mm one";
 }
 
+// A 30 x 20 mm flap lying flat on a table (a vast, low "kidney"), pinned along x = 0, grasped
+// 22 mm from the pinned edge and pulled back over itself and up towards a target, as the
+// phantom's (25, 15) grasp is: the case whose 2.5 mm increments on a 1.25 mm grid folded a
+// bending stencil and stopped Newton ("no descent direction").
+struct PulledFlap {
+  Scene scene;
+  PhantomProtocol protocol;
+  PhantomOptions options;
+};
+PulledFlap MakePulledFlap() {
+  PulledFlap f;
+  f.scene = LoadScene(DefaultScenePath());
+  f.scene.fat.x_min = 0;
+  f.scene.fat.x_max = 30e-3;
+  f.scene.fat.y_min = -10e-3;
+  f.scene.fat.y_max = 10e-3;
+  f.scene.kidney.centre = {0, 0, -1};
+  f.scene.kidney.semi_axes = {10, 10, 1};
+  f.scene.tumour.centre = {0, 0, -5};
+  f.scene.tumour.radius = 1e-3;
+  f.scene.target = {-30e-3, 0, 20e-3};
+  f.protocol.grasp_points = {{22e-3, 0}};
+  f.protocol.markers = {{10e-3, 0}, {15e-3, 5e-3}, {28e-3, -8e-3}};
+  f.protocol.steps = 2;
+  f.protocol.step_length = 2.5e-3;
+  f.options.noise_sigma = 0;
+  f.options.element_size = 1.25e-3;
+  return f;
+}
+std::vector<Eigen::Vector3d> PullFlap(const PulledFlap& f, double max_increment) {
+  PhantomOptions options = f.options;
+  options.max_increment = max_increment;
+  ShellFem fem = MakePhantomFem(f.scene, options);
+  const std::vector<Eigen::Vector3d> rest = fem.positions();
+  RunPhantomGrasp(fem, rest, f.scene, f.protocol, options, f.protocol.grasp_points[0], nullptr);
+  return fem.positions();
+}
+
+TEST(ShellFem, FineGridEquilibriumDoesNotDependOnTheLoadIncrement) {
+  const PulledFlap flap = MakePulledFlap();
+  const std::vector<Eigen::Vector3d> coarse = PullFlap(flap, 2.5e-3), fine = PullFlap(flap, 0.25e-3);
+  double worst = 0;
+  for (size_t i = 0; i < coarse.size(); ++i) worst = std::max(worst, (coarse[i] - fine[i]).norm());
+  RecordProperty("max_node_difference_mm", std::to_string(worst * 1e3));
+  EXPECT_LT(worst, 1e-6) << "2.5 mm vs 0.25 mm increments: nodes up to " << worst * 1e3 << " mm apart";
+}
+
+TEST(ShellFem, AFoldedStartIsReportedNotThrown) {
+  ShellMaterial mat;
+  const double h = 2.5e-3;
+  std::vector<Eigen::Vector3d> ref;
+  for (int iv = 0; iv < 5; ++iv)
+    for (int iu = 0; iu < 5; ++iu) ref.emplace_back(iu * h, iv * h, 0);
+  ShellFem fem(5, 5, {0, 0}, {4 * h, 4 * h}, ref, mat);
+  for (int iv = 0; iv < 5; ++iv) fem.Fix(fem.Index(0, iv), ref[fem.Index(0, iv)]);
+  std::vector<Eigen::Vector3d> folded = ref;
+  // Node (3, 2) folded back almost onto node (1, 2): the chord across (2, 2) shrinks to 0.2.
+  folded[fem.Index(3, 2)] = ref[fem.Index(1, 2)] + Eigen::Vector3d(0.5 * h, 0, 0.2 * h);
+  fem.set_positions(folded);
+  ShellSolveReport r;
+  ASSERT_NO_THROW(r = fem.Solve());
+  EXPECT_FALSE(r.converged);
+  EXPECT_NE(r.failure.find("folded"), std::string::npos) << r.failure;
+  EXPECT_TRUE(std::isinf(fem.Energy(folded)));
+  EXPECT_TRUE(std::isfinite(fem.Energy(ref)));
+}
+
 }  // namespace
 }  // namespace rb

@@ -29,6 +29,9 @@ struct PhantomOptions {
   ShellFemOptions fem;
   double element_size = 2.5e-3;  // m, target grid spacing (the grid fits the flap exactly)
   double max_increment = 2.5e-3; // m, largest tip move per equilibrium solve
+  // An increment the FEM cannot solve (it would fold a bending stencil, or Newton stalls) is
+  // retried from the last equilibrium as two halves, each halved again if it fails, this deep.
+  int max_halvings = 5;           // 1 (2.5 mm down to 0.08 mm)
   double noise_sigma = 0.5e-3;   // m, Gaussian tracking noise per axis (0: exact)
   std::uint64_t seed = 1;
 
@@ -48,8 +51,14 @@ ShellFem MakePhantomFem(const Scene& scene, const PhantomOptions& options);
 void SolvePhantom(ShellFem& fem, const std::string& what);
 // The FEM nodes within the capture radius (flat-sheet distance) of a grasp point (m); not empty.
 std::vector<int> PhantomGraspNodes(const ShellFem& fem, const Eigen::Vector2d& point, double capture_radius);
+// Moves the grasped nodes (prescribed to rest + displacement) from displacement `from` to `to`
+// (m) and solves; if the FEM cannot solve that, returns to the equilibrium at `from` and takes the
+// move as two halves, each halved again if it fails, `halvings` deep (then throws rb::Error).
+// Returns the number of solves that converged (1 if no halving was needed).
+int MovePhantomGrasp(ShellFem& fem, const std::vector<Eigen::Vector3d>& rest, const std::vector<int>& grasped,
+                     const Eigen::Vector3d& from, const Eigen::Vector3d& to, int halvings);
 // One grasp of the protocol from `rest`: the grasped nodes are carried in increments of at most
-// options.max_increment towards the scene target; at_step(k) is called at each step's
+// options.max_increment towards the scene target (halved where one fails, options.max_halvings); at_step(k) is called at each step's
 // equilibrium (the FEM then holds it). Returns the displacements (m); frees the grasp at the end.
 std::vector<Eigen::Vector3d> RunPhantomGrasp(ShellFem& fem, const std::vector<Eigen::Vector3d>& rest,
                                              const Scene& scene, const PhantomProtocol& protocol,

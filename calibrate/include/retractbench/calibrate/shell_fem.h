@@ -45,6 +45,12 @@ struct ShellFemOptions {
   double step_tolerance = 1e-10;       // m: converged when a full Newton step moves no node more
   // Or when no free DOF feels a net force above this fraction of the heaviest node's weight.
   double relative_force_tolerance = 1e-5;
+  // A bending stencil is outside the model's domain (its finite-difference normal is meaningless)
+  // when a central chord shrinks below this fraction of its reference length (the sheet folded
+  // back at that node: a 3 mm sheet cannot bend that sharply over two cells) or the sine of the
+  // angle between the two chords below this fraction of its reference value; such a state has
+  // infinite energy, as an inverted triangle does, so the line search never enters it.
+  double min_stencil_ratio = 0.5;      // 1
 
   bool IsValid(std::string* why) const;
 };
@@ -54,6 +60,7 @@ struct ShellSolveReport {
   double energy = 0;          // J
   double max_force = 0;       // N, largest residual force on a free DOF
   bool converged = false;
+  std::string failure;        // why not converged, if the solve gave up (empty otherwise)
 };
 
 class ShellFem {
@@ -80,7 +87,8 @@ class ShellFem {
   const std::vector<Eigen::Vector3d>& positions() const { return x_; }
   void set_positions(std::vector<Eigen::Vector3d> x);
 
-  // Static equilibrium from the current positions (a warm start).
+  // Static equilibrium from the current positions (a warm start). Never throws for a start state
+  // or a path it cannot solve: it then returns converged = false with `failure` set.
   ShellSolveReport Solve();
   // Total potential energy (J) at positions x; +inf for inverted elements.
   double Energy(const std::vector<Eigen::Vector3d>& x) const;
@@ -98,7 +106,10 @@ class ShellFem {
     int centre;
     Eigen::Vector3d b_ref;    // reference (b_uu, b_vv, b_uv)
     Eigen::Matrix3d l_t;      // bending energy = 0.5 |l_t (b - b_ref)|^2
+    double chord_u, chord_v;  // reference central chords |x(u+1) - x(u-1)|, |x(v+1) - x(v-1)|, m
+    double sine;              // reference sine of the angle between them
   };
+  bool Folded(const Stencil& s, const Eigen::Vector3d* p) const;
   double Gradient(const std::vector<Eigen::Vector3d>& x, std::vector<double>* g,
                   std::vector<Eigen::Triplet<double>>* h, bool project, bool exact_bending) const;
 
