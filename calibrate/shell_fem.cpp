@@ -65,27 +65,22 @@ Vec3<T> FundamentalForm(const Vec3<T>* p, double hu, double hv) {
   return {n.dot(xuu), n.dot(xvv), n.dot(xuv)};
 }
 
-// Distance to the nearest obstacle, smooth enough to differentiate: for an ellipsoid the
-// Newton-step estimate (L - 1) / |grad L| of L(p) = |(p - c) / a|^2, exact on the surface and
-// within ~d^2 / R (< 0.05 mm at the 1.5 mm contact offset) near it; exact for a sphere. The
-// exact geometry.h distance is a bisection, and differencing it gave gradients too noisy
-// (~1e-7 N) for Newton's last digits.
+// Distance to an obstacle, smooth enough to differentiate: for an ellipsoid the Newton-step
+// estimate (L - 1) / |grad L| of L(p) = |(p - c) / a|^2, exact on the surface and within
+// ~d^2 / R (< 0.05 mm at the 1.5 mm contact offset) near it; exact for a sphere. The exact
+// geometry.h distance is a bisection, and differencing it gave gradients too noisy (~1e-7 N)
+// for Newton's last digits.
 template <typename T>
-T ObstacleDistance(const std::vector<Ellipsoid>& es, const std::vector<Sphere>& ss, const Vec3<T>& p) {
-  T d = T(std::numeric_limits<double>::infinity());
-  for (const Ellipsoid& e : es) {
-    const Vec3<T> q = p - e.centre.cast<T>();
-    const Vec3<T> a2 = e.semi_axes.cwiseProduct(e.semi_axes).cast<T>();
-    const T level = q.cwiseQuotient(a2).dot(q);
-    const T grad = (T(2) * q.cwiseQuotient(a2)).norm();
-    const T de = (level - T(1)) / grad;
-    if (de < d) d = de;
-  }
-  for (const Sphere& s : ss) {
-    const T ds = (p - s.centre.cast<T>()).norm() - T(s.radius);
-    if (ds < d) d = ds;
-  }
-  return d;
+T ObstacleDistance(const Ellipsoid& e, const Vec3<T>& p) {
+  const Vec3<T> q = p - e.centre.cast<T>();
+  const Vec3<T> a2 = e.semi_axes.cwiseProduct(e.semi_axes).cast<T>();
+  const T level = q.cwiseQuotient(a2).dot(q);
+  const T grad = (T(2) * q.cwiseQuotient(a2)).norm();
+  return (level - T(1)) / grad;
+}
+template <typename T>
+T ObstacleDistance(const Sphere& s, const Vec3<T>& p) {
+  return (p - s.centre.cast<T>()).norm() - T(s.radius);
 }
 
 }  // namespace
@@ -342,16 +337,23 @@ double ShellFem::Gradient(const std::vector<Eigen::Vector3d>& x, std::vector<dou
     if (ellipsoids_.empty() && spheres_.empty()) continue;
     using Jet3 = ceres::Jet<double, 3>;
     const Vec3<Jet3> p(Jet3(x[i].x(), 0), Jet3(x[i].y(), 1), Jet3(x[i].z(), 2));
-    const Jet3 d = ObstacleDistance(ellipsoids_, spheres_, p);
-    if (d.a >= offset) continue;
-    const double k = options_.contact_stiffness * area_[i], depth = offset - d.a;
-    energy += 0.5 * k * depth * depth;
-    if (!g) continue;
-    const Eigen::Vector3d grad_d = d.v;
-    for (int c = 0; c < 3; ++c) (*g)[3 * i + c] -= k * depth * grad_d[c];
-    if (h)
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) h->emplace_back(3 * i + a, 3 * i + b, k * grad_d[a] * grad_d[b]);
+    // One penalty per obstacle, summed: a penalty on the distance to the nearest one has a kink
+    // where two are equally near (the groove round the tumour's base), and a node caught there
+    // kept Newton cycling between the two normals (the 0.83 mm grid's rest state).
+    const double k = options_.contact_stiffness * area_[i];
+    auto penalise = [&](const Jet3& d) {
+      if (d.a >= offset) return;
+      const double depth = offset - d.a;
+      energy += 0.5 * k * depth * depth;
+      if (!g) return;
+      const Eigen::Vector3d grad_d = d.v;
+      for (int c = 0; c < 3; ++c) (*g)[3 * i + c] -= k * depth * grad_d[c];
+      if (h)
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b) h->emplace_back(3 * i + a, 3 * i + b, k * grad_d[a] * grad_d[b]);
+    };
+    for (const Ellipsoid& e : ellipsoids_) penalise(ObstacleDistance(e, p));
+    for (const Sphere& sp : spheres_) penalise(ObstacleDistance(sp, p));
   }
   return energy;
 }

@@ -152,5 +152,30 @@ TEST(ShellFem, AFoldedStartIsReportedNotThrown) {
   EXPECT_TRUE(std::isfinite(fem.Energy(ref)));
 }
 
+TEST(ShellFem, ANodeInTheGrooveBetweenTwoObstaclesReachesEquilibrium) {
+  // A 3 x 3 patch pinned round its edge; its one free node, the centre, lies over the groove
+  // between two equal spheres and is pressed by both. With a penalty on the distance to the
+  // nearer obstacle only, the contact force jumped from one sphere's normal to the other's
+  // across the groove and Newton could not converge there (as on the 0.83 mm phantom's rest
+  // state); with one penalty per obstacle the force is smooth and symmetric.
+  ShellMaterial mat;
+  const double h = 2.5e-3, offset = 0.5 * mat.thickness, radius = 5e-3;
+  std::vector<Eigen::Vector3d> ref;
+  for (int iv = 0; iv < 3; ++iv)
+    for (int iu = 0; iu < 3; ++iu) ref.emplace_back((iu - 1) * h, (iv - 1) * h, 0);
+  ShellFem fem(3, 3, {-h, -h}, {h, h}, ref, mat);
+  for (int i = 0; i < fem.size(); ++i)
+    if (i != fem.Index(1, 1)) fem.Fix(i, ref[i]);
+  // Centres 3 mm either side of the centre node, which starts 0.1 mm inside both contact offsets.
+  const double zc = -std::sqrt(std::pow(radius + offset - 0.1e-3, 2) - 9e-6);
+  fem.AddObstacle(Sphere{{-3e-3, 0, zc}, radius});
+  fem.AddObstacle(Sphere{{3e-3, 0, zc}, radius});
+  const ShellSolveReport r = fem.Solve();
+  EXPECT_TRUE(r.converged) << r.iterations << " iterations, residual " << r.max_force << " N: " << r.failure;
+  const Eigen::Vector3d centre = fem.positions()[fem.Index(1, 1)];
+  EXPECT_NEAR(centre.x(), 0, 1e-9) << "the two spheres push the centre node equally";
+  EXPECT_GT(centre.z(), 0) << "lifted by the contact";
+}
+
 }  // namespace
 }  // namespace rb

@@ -11,7 +11,8 @@
 //    P = A^-1 (b - b_ref), b_ab = n . x_,ab the second fundamental form from central finite
 //    differences on the grid, A the reference metric, D = E t^3 / (12 (1 - nu^2));
 //  * gravity on lumped node masses, and frictionless penalty contact of the mid-surface, offset by
-//    half the thickness, against rigid ellipsoids and spheres (smooth distance estimate);
+//    half the thickness, against rigid ellipsoids and spheres (smooth distance estimate; one
+//    penalty per obstacle, so the energy stays smooth where two obstacles meet);
 //  * fixed (pinned or prescribed) nodes.
 // Static equilibrium = the minimum of the total potential energy, found by a projected Newton
 // method (exact membrane Hessians, projected element by element onto the PSD cone when the sum is
