@@ -1,6 +1,6 @@
 rb_add_test(calibrate_tests
   SOURCES measurements_test.cpp replay_test.cpp shell_fem_test.cpp identifiability_test.cpp equilibria_test.cpp heldout_test.cpp
-          options_test.cpp ceres_fit_test.cpp
+          options_test.cpp ceres_fit_test.cpp phantom_files_test.cpp
   LIBS rb_calibrate rb_test_expect)
 # The GetFEM cross-check's 3D model (calibrate/reference/) against Euler-Bernoulli, ~2 s. Skipped
 # (exit 77) where python3-getfem is not installed: it is not in ci/install-deps.sh.
