@@ -67,6 +67,12 @@ TEST(CalibrateOptions, PhantomShellFemReplayAndEquilibriaRefuseBadFields) {
   p = PhantomOptions();
   p.fem.max_iterations = 0;
   ExpectError([&] { MakePhantomFem(scene, p); }, "phantom: fem.max_iterations: expected");
+  p = PhantomOptions();
+  p.max_halvings = -1;
+  ExpectError([&] { MakePhantomFem(scene, p); }, "phantom: max_halvings: expected");
+  p = PhantomOptions();
+  p.fem.min_stencil_ratio = 1;
+  ExpectError([&] { MakePhantomFem(scene, p); }, "phantom: fem.min_stencil_ratio: expected");
 
   const std::vector<Eigen::Vector3d> grid(9, Eigen::Vector3d::Zero());
   ShellFemOptions f;
