@@ -82,7 +82,6 @@ std::string Failure(const std::string& what, const ShellSolveReport& r) {
   return "phantom synthesize: the FEM did not converge (" + what + ", " + std::to_string(r.iterations) +
          " iterations, largest residual force " + std::to_string(r.max_force * 1e6) + " uN: " + r.failure + ")";
 }
-
 }  // namespace
 
 int MovePhantomGrasp(ShellFem& fem, const std::vector<Eigen::Vector3d>& rest, const std::vector<int>& grasped,

@@ -31,7 +31,7 @@ struct PhantomOptions {
   double max_increment = 2.5e-3; // m, largest tip move per equilibrium solve
   // An increment the FEM cannot solve (it would fold a bending stencil, or Newton stalls) is
   // retried from the last equilibrium as two halves, each halved again if it fails, this deep.
-  int max_halvings = 5;           // 1 (2.5 mm down to 0.08 mm)
+  int max_halvings = 5;          // 1: a 2.5 mm increment down to 0.08 mm
   double noise_sigma = 0.5e-3;   // m, Gaussian tracking noise per axis (0: exact)
   std::uint64_t seed = 1;
 
@@ -58,8 +58,8 @@ std::vector<int> PhantomGraspNodes(const ShellFem& fem, const Eigen::Vector2d& p
 int MovePhantomGrasp(ShellFem& fem, const std::vector<Eigen::Vector3d>& rest, const std::vector<int>& grasped,
                      const Eigen::Vector3d& from, const Eigen::Vector3d& to, int halvings);
 // One grasp of the protocol from `rest`: the grasped nodes are carried in increments of at most
-// options.max_increment towards the scene target (halved where one fails, options.max_halvings); at_step(k) is called at each step's
-// equilibrium (the FEM then holds it). Returns the displacements (m); frees the grasp at the end.
+// options.max_increment towards the scene target (MovePhantomGrasp, options.max_halvings deep);
+// at_step(k) is called at each step's equilibrium (the FEM then holds it). Returns the displacements (m); frees the grasp at the end.
 std::vector<Eigen::Vector3d> RunPhantomGrasp(ShellFem& fem, const std::vector<Eigen::Vector3d>& rest,
                                              const Scene& scene, const PhantomProtocol& protocol,
                                              const PhantomOptions& options, const Eigen::Vector2d& point,

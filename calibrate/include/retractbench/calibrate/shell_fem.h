@@ -91,7 +91,7 @@ class ShellFem {
   // Static equilibrium from the current positions (a warm start). Never throws for a start state
   // or a path it cannot solve: it then returns converged = false with `failure` set.
   ShellSolveReport Solve();
-  // Total potential energy (J) at positions x; +inf for inverted elements.
+  // Total potential energy (J) at positions x; +inf for inverted triangles or folded stencils.
   double Energy(const std::vector<Eigen::Vector3d>& x) const;
 
   // Bilinear interpolation of the current positions at a material point inside the grid.
