@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <regex>
 
@@ -12,8 +14,17 @@
 namespace rb {
 namespace {
 
+// ctest runs each test as its own process, two at a time: each process writes its files in a
+// folder of its own, or one test reads the suite another has just written.
+std::filesystem::path ScratchDir() {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("rb_suite_config_test-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
 std::string ErrorOf(const std::string& yaml) {
-  const auto path = std::filesystem::temp_directory_path() / "rb_suite_test.yaml";
+  const auto path = ScratchDir() / "rb_suite_test.yaml";
   WriteFileAtomic(path, yaml);
   try {
     LoadSuite(path);
@@ -108,7 +119,7 @@ std::string WithVariants(const std::string& variants, bool validation = false) {
 }
 
 SuiteConfig LoadText(const std::string& yaml) {
-  const auto path = std::filesystem::temp_directory_path() / "rb_suite_variants_test.yaml";
+  const auto path = ScratchDir() / "rb_suite_variants_test.yaml";
   WriteFileAtomic(path, yaml);
   return LoadSuite(path);
 }
@@ -303,7 +314,7 @@ TEST(SuiteVariants, ValidationNeedsAGridDisjointFromTheEvaluationGrid) {
 
   // A scene without a validation grid, and one whose grid shares a start with the evaluation's.
   const std::string scene_text = ReadFile(DefaultScenePath());
-  const auto dir = std::filesystem::temp_directory_path();
+  const auto dir = ScratchDir();
   const std::string block = scene_text.substr(scene_text.find("validation_grid:"));
   const std::string without = Edit(scene_text, block.substr(0, block.find("\n\n") + 2), "");
   WriteFileAtomic(dir / "rb_no_validation.yaml", without);
